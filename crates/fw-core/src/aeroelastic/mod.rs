@@ -17,10 +17,13 @@ use faer::{Mat, c64};
 
 use crate::error::{Error, Result};
 
+pub mod continuation;
 pub mod discretize;
+pub mod hessenberg;
 pub mod reduced;
 pub mod state_space;
 pub mod sweep;
+pub mod transfer;
 
 pub use discretize::Scheme;
 pub use state_space::{AeroOperator, Pencil, Precomputed, Structure};
@@ -40,6 +43,44 @@ pub enum Solver {
 
 /// Default relative H∞ error bound of the reduced lattice (see [`reduced`]).
 pub const ROM_TOLERANCE: f64 = 1e-4;
+
+/// What the fast path needs per geometry: the balanced reduced lattice and
+/// the full-order lattice in Hessenberg form that checks it.
+#[derive(Debug, Clone)]
+pub struct FastAero {
+    /// The reduced lattice (per-speed work).
+    pub reduced: reduced::ReducedAero,
+    /// The full lattice in Hessenberg form (checks of the results).
+    pub full: hessenberg::HessenbergAero,
+}
+
+impl FastAero {
+    /// Reduce the lattice of `pre` (balanced truncation to `tolerance`,
+    /// Hessenberg form); once per geometry.
+    pub fn new(pre: &Precomputed, tolerance: f64) -> Result<Self> {
+        let (reduced, full) = rayon::join(
+            || reduced::ReducedAero::new(pre, tolerance, pre.n_gamma()),
+            || hessenberg::HessenbergAero::new(pre),
+        );
+        Ok(FastAero {
+            reduced: reduced?,
+            full: full?,
+        })
+    }
+
+    /// Both in new modal coordinates `q = T ν` (no refactoring).
+    pub fn project(&self, T: &Mat<f64>) -> Result<Self> {
+        Ok(FastAero {
+            reduced: self.reduced.project(T)?,
+            full: self.full.project(T)?,
+        })
+    }
+
+    /// Order r of the reduced lattice.
+    pub fn order(&self) -> usize {
+        self.reduced.order()
+    }
+}
 
 /// Eigenvalues of the dense one-step map S at each speed (the full-order
 /// solve of the paper: one dense nonsymmetric eigenproblem of size
@@ -163,14 +204,7 @@ pub fn sweep_full(
     };
     // One dense eigen-solve per speed; keep faer sequential inside.
     faer::set_global_parallelism(faer::Par::Seq);
-    let mut r = sweep::sweep(
-        &src,
-        None,
-        speeds,
-        &structural_roots(structure),
-        params,
-        progress,
-    )?;
+    let mut r = sweep::sweep(&src, speeds, &structural_roots(structure), params, progress)?;
     r.aero_order = pre.n_gamma();
     Ok(r)
 }
@@ -179,6 +213,8 @@ pub fn sweep_full(
 pub struct ReducedOrder<'a> {
     /// The reduced aerodynamics.
     pub rom: &'a reduced::ReducedAero,
+    /// The full-order lattice in Hessenberg form (checks of the fast path).
+    pub full: &'a hessenberg::HessenbergAero,
     /// The structural model.
     pub structure: &'a Structure,
     /// Air density ρ [kg/m³].
@@ -201,13 +237,66 @@ impl sweep::RootSource for ReducedOrder<'_> {
     }
 }
 
-/// The fast sweep: the same tracking and refinement on the balanced reduced
-/// lattice `rom`, every flutter and divergence point then checked (and if
-/// needed corrected) on the full-order model `pre`.
+impl continuation::BranchSolver for ReducedOrder<'_> {
+    fn solve(
+        &self,
+        speed: f64,
+        air: f64,
+        guesses: &[c64],
+    ) -> Result<Vec<Option<transfer::BranchRoot>>> {
+        use rayon::prelude::*;
+        let c = self
+            .rom
+            .coupling(self.structure, speed, air * self.density, self.scheme)?;
+        let t = transfer::Condensed::new(self.rom, c);
+        guesses.par_iter().map(|&g| t.newton(g)).collect()
+    }
+
+    fn divergent(&self, speed: f64) -> Result<bool> {
+        let c = self
+            .rom
+            .coupling(self.structure, speed, self.density, self.scheme)?;
+        transfer::Condensed::new(self.rom, c).divergent()
+    }
+
+    fn dense(&self) -> &dyn sweep::RootSource {
+        self
+    }
+
+    fn partner(
+        &self,
+        speed: f64,
+        air: f64,
+        guess: c64,
+        found: c64,
+        radius: f64,
+    ) -> Result<Option<c64>> {
+        let c = self
+            .rom
+            .coupling(self.structure, speed, air * self.density, self.scheme)?;
+        Ok(transfer::Condensed::new(self.rom, c)
+            .newton_deflated(guess, &[found], radius)?
+            .map(|r| r.lambda))
+    }
+
+    fn full_root(&self, speed: f64, root: &transfer::BranchRoot) -> Result<c64> {
+        let c = self
+            .rom
+            .coupling(self.structure, speed, self.density, self.scheme)?;
+        transfer::Condensed::new(self.rom, c).full_root(self.full, root)
+    }
+}
+
+/// The fast sweep: branches continued by Newton on the balanced reduced
+/// lattice `rom` condensed onto the structure ([`continuation`],
+/// [`transfer`]); every flutter and divergence point carries an error
+/// estimate from the reduction's H∞ bound and is checked (and if needed
+/// corrected) on the full-order model `pre` where that estimate exceeds the
+/// speed tolerance.
 #[allow(clippy::too_many_arguments)]
 pub fn sweep_fast(
     pre: &Precomputed,
-    rom: &reduced::ReducedAero,
+    fast_aero: &FastAero,
     structure: &Structure,
     density: f64,
     speeds: &[f64],
@@ -217,8 +306,10 @@ pub fn sweep_fast(
 ) -> Result<SweepResult> {
     check_sweep(structure, pre.panel_length, density, speeds)?;
     faer::set_global_parallelism(faer::Par::Seq);
+    let rom = &fast_aero.reduced;
     let fast = ReducedOrder {
         rom,
+        full: &fast_aero.full,
         structure,
         density,
         scheme,
@@ -229,9 +320,9 @@ pub fn sweep_fast(
         density,
         scheme,
     };
-    let mut r = sweep::sweep(
+    let mut r = continuation::sweep_continued(
         &fast,
-        Some(&full),
+        &full,
         speeds,
         &structural_roots(structure),
         params,

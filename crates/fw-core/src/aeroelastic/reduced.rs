@@ -30,7 +30,7 @@
 //! `C_r = F_g V`.
 
 use faer::linalg::solvers::Solve;
-use faer::{Mat, Side};
+use faer::{Mat, Side, c64};
 
 use crate::error::{Error, Result};
 
@@ -56,6 +56,80 @@ pub struct ReducedAero {
     pub hankel: Vec<f64>,
     /// The H∞ error bound 2 Σ_{i>r} σ_i of the kept model, relative to σ₁.
     pub error_bound: f64,
+    /// Pole–residue form `M_r = V diag(p) V⁻¹`: the poles p_k (r).
+    pub poles: Vec<c64>,
+    /// `C_r V` (R × r).
+    pub Cp: Mat<c64>,
+    /// `V⁻¹ B_r` (r × 2R).
+    pub Bp: Mat<c64>,
+    /// The residues `(C_r V)_{ik} (V⁻¹ B_r)_{kj}` stacked as
+    /// `residues[(i + R j), k]` (2R² × r): `vec G(z) = residues · (1/(z − p_k))_k`.
+    pub residues: Mat<c64>,
+}
+
+/// The stacked residues of a pole–residue form (see [`ReducedAero::residues`]).
+fn residues(Cp: &Mat<c64>, Bp: &Mat<c64>) -> Mat<c64> {
+    let (R, r, m) = (Cp.nrows(), Cp.ncols(), Bp.ncols());
+    Mat::<c64>::from_fn(R * m, r, |row, k| {
+        let (i, j) = (row % R, row / R);
+        Cp[(i, k)] * Bp[(k, j)]
+    })
+}
+
+/// The per-speed structural blocks of the reduced coupled map (see the
+/// module doc): `x⁺ = X_x x + K C_r ξ_r`, with `X_x = H⁻¹(Φ + ρU G D₀ S_U)`,
+/// `K = H⁻¹ ρU G` and `H = I − ρU G D₁ S_U`.
+#[derive(Debug, Clone)]
+pub struct Coupling {
+    /// Airspeed U [m/s].
+    pub speed: f64,
+    /// Lattice step Δt = Δx/U [s].
+    pub dt: f64,
+    /// X_x (2R × 2R).
+    pub Xx: Mat<f64>,
+    /// K (2R × R).
+    pub K: Mat<f64>,
+    /// The diagonal of S_U = diag(I, U I) (2R).
+    pub su: Vec<f64>,
+}
+
+/// Eigen-decomposition `M_r = V diag(p) V⁻¹` of the reduced lattice, with
+/// `C_r V` and `V⁻¹ B_r`; an ill-conditioned V (a nearly defective M_r) is
+/// an error rather than a silently inaccurate transfer function.
+fn pole_residue(
+    Mr: &Mat<f64>,
+    Br: &Mat<f64>,
+    Cr: &Mat<f64>,
+) -> Result<(Vec<c64>, Mat<c64>, Mat<c64>)> {
+    let r = Mr.nrows();
+    let evd = Mr.eigen().map_err(|e| Error::NoConvergence {
+        what: format!("eigen-decomposition of the reduced lattice: {e:?}"),
+        iterations: 0,
+    })?;
+    let V = evd.U().to_owned();
+    let s = evd.S().column_vector();
+    let poles: Vec<c64> = (0..r).map(|k| s[k]).collect();
+    let lu = V.partial_piv_lu();
+    let Brc = Mat::<c64>::from_fn(Br.nrows(), Br.ncols(), |i, j| c64::new(Br[(i, j)], 0.0));
+    let mut Bp = Brc;
+    lu.solve_in_place(Bp.as_mut());
+    let Crc = Mat::<c64>::from_fn(Cr.nrows(), Cr.ncols(), |i, j| c64::new(Cr[(i, j)], 0.0));
+    let Cp = &Crc * &V;
+    // Accuracy of the decomposition: V diag(p) V⁻¹ B_r must give back M_r B_r.
+    let Mrc = Mat::<c64>::from_fn(r, r, |i, j| c64::new(Mr[(i, j)], 0.0));
+    let MB = &Mrc * &Mat::<c64>::from_fn(Br.nrows(), Br.ncols(), |i, j| c64::new(Br[(i, j)], 0.0));
+    let VPB = &V * &Mat::<c64>::from_fn(r, Bp.ncols(), |i, j| Bp[(i, j)] * poles[i]);
+    let err = (&MB - &VPB).norm_l2();
+    let scale = MB.norm_l2().max(f64::MIN_POSITIVE);
+    if err.is_nan() || err > 1e-8 * scale {
+        return Err(Error::Numerical {
+            what: format!(
+                "the reduced lattice is too close to defective for its pole–residue form (relative residual {:.1e})",
+                err / scale
+            ),
+        });
+    }
+    Ok((poles, Cp, Bp))
 }
 
 /// Solution of the Stein equation `X = A X Aᵀ + B Bᵀ` by doubling.
@@ -168,6 +242,8 @@ impl ReducedAero {
         let Cr = &pre.Fg * &Tr;
         let D0 = &pre.Fg * &Bin;
         let D1 = &pre.operator.F_next * &Bin;
+        let (poles, Cp, Bp) = pole_residue(&Mr, &Br, &Cr)?;
+        let residues = residues(&Cp, &Bp);
         Ok(ReducedAero {
             panel_length: pre.panel_length,
             Mr,
@@ -177,6 +253,10 @@ impl ReducedAero {
             D1,
             hankel,
             error_bound: 2.0 * tail / s1,
+            poles,
+            Cp,
+            Bp,
+            residues,
         })
     }
 
@@ -203,6 +283,11 @@ impl ReducedAero {
             if bi == bj { T[(ii, jj)] } else { 0.0 }
         });
         let Tt = T.transpose();
+        let cplx = |m: &Mat<f64>| {
+            Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0))
+        };
+        let Cp = cplx(&Tt.to_owned()) * &self.Cp;
+        let Bp = &self.Bp * cplx(&TT);
         Ok(ReducedAero {
             panel_length: self.panel_length,
             Mr: self.Mr.clone(),
@@ -212,6 +297,10 @@ impl ReducedAero {
             D1: Tt * &self.D1 * &TT,
             hankel: self.hankel.clone(),
             error_bound: self.error_bound,
+            poles: self.poles.clone(),
+            Cp: Cp.clone(),
+            Bp: Bp.clone(),
+            residues: residues(&Cp, &Bp),
         })
     }
 
@@ -220,16 +309,16 @@ impl ReducedAero {
         self.Mr.nrows()
     }
 
-    /// The one-step map (r + 2R square) of the reduced coupled system,
-    /// state `(ξ_r, ν̇, ν)`, at `speed` [m/s] and `density` [kg/m³].
-    pub fn transition(
+    /// The structural blocks of the reduced coupled map at `speed` [m/s]
+    /// and `density` [kg/m³] (shared by [`Self::transition`] and the
+    /// Newton solver of [`super::transfer`]).
+    pub fn coupling(
         &self,
         structure: &Structure,
         speed: f64,
         density: f64,
         scheme: Scheme,
-    ) -> Result<Mat<f64>> {
-        let r = self.order();
+    ) -> Result<Coupling> {
         let R = self.D0.nrows();
         if structure.omega.len() != R {
             return Err(Error::input(
@@ -244,47 +333,72 @@ impl ReducedAero {
             .map(|&w| mode_step(w, structure.damping_ratio, dt, scheme))
             .collect();
         let q = density * speed;
-        let su = |j: usize| if j < R { 1.0 } else { speed };
-        // ρU G (2R × R) applied to a R-row matrix M: row i of result = q γ_k(m) M[m, :]
+        let su: Vec<f64> = (0..2 * R)
+            .map(|j| if j < R { 1.0 } else { speed })
+            .collect();
+        // Row i of ρU G (2R × R) has one entry, q γ_k(m) in column m.
         let gq = |i: usize| -> (usize, f64) {
             let (m, k) = if i < R { (i, 0) } else { (i - R, 1) };
             (m, q * steps[m].gamma[k])
         };
         let H = Mat::<f64>::from_fn(2 * R, 2 * R, |i, j| {
             let (m, g) = gq(i);
-            f64::from(u8::from(i == j)) - g * self.D1[(m, j)] * su(j)
+            f64::from(u8::from(i == j)) - g * self.D1[(m, j)] * su[j]
         });
-        let Rhs = Mat::<f64>::from_fn(2 * R, 2 * R + r, |i, j| {
+        let Rhs = Mat::<f64>::from_fn(2 * R, 3 * R, |i, j| {
             let (m, g) = gq(i);
             if j < 2 * R {
                 let (mi, ki) = if i < R { (i, 0) } else { (i - R, 1) };
                 let (mj, kj) = if j < R { (j, 0) } else { (j - R, 1) };
                 let phi = if mi == mj { steps[mi].phi[ki][kj] } else { 0.0 };
-                phi + g * self.D0[(m, j)] * su(j)
+                phi + g * self.D0[(m, j)] * su[j]
+            } else if m == j - 2 * R {
+                g
             } else {
-                g * self.Cr[(m, j - 2 * R)]
+                0.0
             }
         });
         let lu = H.partial_piv_lu();
         let mut X = Rhs;
         lu.solve_in_place(X.as_mut());
-        // Order the state (ξ_r, x): S = [[M_r, B_r S_U], [X_ξ, X_x]].
-        let N = r + 2 * R;
-        let S = Mat::<f64>::from_fn(N, N, |i, j| {
-            if i < r {
-                if j < r {
-                    self.Mr[(i, j)]
-                } else {
-                    self.Br[(i, j - r)] * su(j - r)
-                }
-            } else {
-                let ii = i - r;
-                if j < r {
-                    X[(ii, 2 * R + j)]
-                } else {
-                    X[(ii, j - r)]
+        for j in 0..X.ncols() {
+            for i in 0..X.nrows() {
+                if !X[(i, j)].is_finite() {
+                    return Err(Error::Numerical {
+                        what: format!("non-finite structural step at {speed} m/s (H singular?)"),
+                    });
                 }
             }
+        }
+        Ok(Coupling {
+            speed,
+            dt,
+            Xx: X.subcols(0, 2 * R).to_owned(),
+            K: X.subcols(2 * R, R).to_owned(),
+            su,
+        })
+    }
+
+    /// The one-step map (r + 2R square) of the reduced coupled system,
+    /// state `(ξ_r, ν̇, ν)`, at `speed` [m/s] and `density` [kg/m³]:
+    /// `S = [[M_r, B_r S_U], [K C_r, X_x]]`.
+    pub fn transition(
+        &self,
+        structure: &Structure,
+        speed: f64,
+        density: f64,
+        scheme: Scheme,
+    ) -> Result<Mat<f64>> {
+        let r = self.order();
+        let R = self.D0.nrows();
+        let c = self.coupling(structure, speed, density, scheme)?;
+        let KC = &c.K * &self.Cr;
+        let N = r + 2 * R;
+        let S = Mat::<f64>::from_fn(N, N, |i, j| match (i < r, j < r) {
+            (true, true) => self.Mr[(i, j)],
+            (true, false) => self.Br[(i, j - r)] * c.su[j - r],
+            (false, true) => KC[(i - r, j)],
+            (false, false) => c.Xx[(i - r, j - r)],
         });
         for j in 0..N {
             for i in 0..N {

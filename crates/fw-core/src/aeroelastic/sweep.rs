@@ -180,7 +180,7 @@ pub trait RootSource: Sync {
 }
 
 /// Nearest-first assignment of targets to roots (each root used once).
-fn assign(targets: &[c64], roots: &Roots) -> Result<Vec<usize>> {
+pub(super) fn assign(targets: &[c64], roots: &Roots) -> Result<Vec<usize>> {
     let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
     for (t, target) in targets.iter().enumerate() {
         for (k, l) in roots.lambda.iter().enumerate() {
@@ -262,7 +262,12 @@ fn step(
 }
 
 /// The root of a branch at `speed` nearest to `guess`.
-fn nearest(src: &dyn RootSource, speed: f64, guess: c64, evals: &mut usize) -> Result<c64> {
+pub(super) fn nearest(
+    src: &dyn RootSource,
+    speed: f64,
+    guess: c64,
+    evals: &mut usize,
+) -> Result<c64> {
     *evals += 1;
     let r = src.roots(speed)?;
     r.lambda
@@ -274,13 +279,13 @@ fn nearest(src: &dyn RootSource, speed: f64, guess: c64, evals: &mut usize) -> R
         })
 }
 
-/// Refine a damping zero crossing of one branch in [ua, ub] (Illinois).
-fn refine_flutter(
-    src: &dyn RootSource,
+/// Refine a damping zero crossing of one branch in [ua, ub] (Illinois);
+/// `root_at(u, guess)` is the branch's root at speed u nearest to guess.
+pub(super) fn refine_flutter(
+    root_at: &mut dyn FnMut(f64, c64) -> Result<c64>,
     (ua, la): (f64, c64),
     (ub, lb): (f64, c64),
     p: &TrackParams,
-    evals: &mut usize,
 ) -> Result<(f64, c64)> {
     let (mut a, mut b) = ((ua, la), (ub, lb));
     let (mut fa, mut fb) = (la.re, lb.re);
@@ -297,7 +302,7 @@ fn refine_flutter(
         }
         let t = (u - a.0) / w;
         let guess = a.1 + (b.1 - a.1) * t;
-        let l = nearest(src, u, guess, evals)?;
+        let l = root_at(u, guess)?;
         let f = l.re;
         if f.signum() == fa.signum() {
             a = (u, l);
@@ -339,19 +344,14 @@ fn divergent(r: &Roots) -> bool {
 /// |g / (dg/dU)|. Within the tolerance the point is kept (vouched for);
 /// otherwise it is refined again on the full model in a bracket around it.
 /// Returns (speed, λ, error estimate, full-order solves).
-fn verify_flutter(
-    reduced: &dyn RootSource,
+pub(super) fn verify_flutter(
     full: &dyn RootSource,
     u: f64,
     l: c64,
+    slope: f64,
     p: &TrackParams,
 ) -> Result<(f64, c64, f64, usize)> {
     let mut n = 0;
-    let h = 0.01;
-    let mut e = 0;
-    let lp = nearest(reduced, u + h, l, &mut e)?;
-    let lm = nearest(reduced, (u - h).max(0.5 * u), l, &mut e)?;
-    let slope = (lp.re - lm.re) / (u + h - (u - h).max(0.5 * u));
     let lf = nearest(full, u, l, &mut n)?;
     let est = if slope.abs() > 0.0 {
         (lf.re / slope).abs()
@@ -368,7 +368,12 @@ fn verify_flutter(
         let la = nearest(full, ua, lf, &mut n)?;
         let lb = nearest(full, ub, lf, &mut n)?;
         if (la.re < 0.0) != (lb.re < 0.0) {
-            let (v, lv) = refine_flutter(full, (ua, la), (ub, lb), p, &mut n)?;
+            let (v, lv) = refine_flutter(
+                &mut |u, g| nearest(full, u, g, &mut n),
+                (ua, la),
+                (ub, lb),
+                p,
+            )?;
             return Ok((v, lv, 0.0, n));
         }
         w *= 2.0;
@@ -383,7 +388,11 @@ fn verify_flutter(
 
 /// Check a divergence speed of a reduced model on the full model (the
 /// crossing must lie within ± the tolerance), else bisect on the full model.
-fn verify_divergence(full: &dyn RootSource, u: f64, p: &TrackParams) -> Result<(f64, f64, usize)> {
+pub(super) fn verify_divergence(
+    full: &dyn RootSource,
+    u: f64,
+    p: &TrackParams,
+) -> Result<(f64, f64, usize)> {
     let t = p.speed_tolerance;
     let below = divergent(&full.roots((u - t).max(1e-3))?);
     let above = divergent(&full.roots(u + t)?);
@@ -413,34 +422,18 @@ fn verify_divergence(full: &dyn RootSource, u: f64, p: &TrackParams) -> Result<(
     Ok((0.5 * (a + b), 0.0, n))
 }
 
-/// Sweep the speeds: roots at every grid speed in parallel, then tracking
-/// and refinement. `structural` holds the structural roots the branches
-/// start from (Im ≥ 0), one per system mode, in mode order. With `check`
-/// (the full model, when `src` is a reduced one) every flutter and
-/// divergence point is checked and if needed corrected on it.
+/// Sweep the speeds with all roots at every grid speed (dense eigen-solves
+/// in parallel over speeds), then tracking and refinement. `structural`
+/// holds the structural roots the branches start from (Im ≥ 0), one per
+/// system mode, in mode order.
 pub fn sweep(
     src: &dyn RootSource,
-    check: Option<&dyn RootSource>,
     speeds: &[f64],
     structural: &[c64],
     params: &TrackParams,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<SweepResult> {
-    if speeds.len() < 2 {
-        return Err(Error::input(
-            "flow.speeds",
-            "the sweep needs at least two speeds",
-        ));
-    }
-    if speeds.iter().any(|u| !u.is_finite())
-        || speeds.windows(2).any(|w| w[1] <= w[0])
-        || speeds[0] <= 0.0
-    {
-        return Err(Error::input(
-            "flow.speeds",
-            "speeds must be positive and increasing",
-        ));
-    }
+    check_speeds(speeds)?;
     let roots: Vec<Roots> = speeds
         .par_iter()
         .map(|&u| {
@@ -492,6 +485,113 @@ pub fn sweep(
         slope = s1;
         history.push(lam.clone());
     }
+    let flutter = flutter_points(speeds, &history, params, &mut |_, u, g| {
+        nearest(src, u, g, &mut evals)
+    })?;
+    let first = roots.iter().position(divergent);
+    let divergence = divergence_point(speeds, first, params, &mut |u| {
+        evals += 1;
+        Ok(divergent(&src.roots(u)?))
+    })?;
+    finish(speeds, &history, flutter, divergence, evals, "full", 0)
+}
+
+/// Every sign change of a branch's damping between two grid speeds, refined
+/// (Illinois) with `root_at(branch, u, guess)`.
+pub(super) fn flutter_points(
+    speeds: &[f64],
+    history: &[Vec<c64>],
+    params: &TrackParams,
+    root_at: &mut dyn FnMut(usize, f64, c64) -> Result<c64>,
+) -> Result<Vec<FlutterPoint>> {
+    let nb = history.first().map_or(0, Vec::len);
+    let mut flutter = Vec::new();
+    #[allow(clippy::needless_range_loop)] // b indexes every row of history
+    for b in 0..nb {
+        for k in 1..speeds.len() {
+            let (la, lb) = (history[k - 1][b], history[k][b]);
+            if (la.re < 0.0) != (lb.re < 0.0) && la.im > 0.0 && lb.im > 0.0 {
+                let (u, l) = refine_flutter(
+                    &mut |u, g| root_at(b, u, g),
+                    (speeds[k - 1], la),
+                    (speeds[k], lb),
+                    params,
+                )?;
+                flutter.push(FlutterPoint {
+                    speed: u,
+                    frequency_hz: l.im / (2.0 * std::f64::consts::PI),
+                    branch: b,
+                    kind: if la.re < 0.0 { "onset" } else { "offset" }.into(),
+                    error_estimate: 0.0,
+                });
+            }
+        }
+    }
+    Ok(flutter)
+}
+
+/// The divergence speed from the first grid index `first` with a diverged
+/// real root, bisected with `is_divergent` to the speed tolerance.
+pub(super) fn divergence_point(
+    speeds: &[f64],
+    first: Option<usize>,
+    params: &TrackParams,
+    is_divergent: &mut dyn FnMut(f64) -> Result<bool>,
+) -> Result<Option<Divergence>> {
+    let Some(k) = first else { return Ok(None) };
+    if k == 0 {
+        return Ok(Some(Divergence {
+            speed: speeds[0],
+            error_estimate: 0.0,
+        }));
+    }
+    let (mut a, mut b) = (speeds[k - 1], speeds[k]);
+    while b - a > params.speed_tolerance {
+        let m = 0.5 * (a + b);
+        if is_divergent(m)? {
+            b = m;
+        } else {
+            a = m;
+        }
+    }
+    Ok(Some(Divergence {
+        speed: 0.5 * (a + b),
+        error_estimate: 0.0,
+    }))
+}
+
+/// Speeds of a sweep: at least two, positive, increasing.
+pub(super) fn check_speeds(speeds: &[f64]) -> Result<()> {
+    if speeds.len() < 2 {
+        return Err(Error::input(
+            "flow.speeds",
+            "the sweep needs at least two speeds",
+        ));
+    }
+    if speeds.iter().any(|u| !u.is_finite())
+        || speeds.windows(2).any(|w| w[1] <= w[0])
+        || speeds[0] <= 0.0
+    {
+        return Err(Error::input(
+            "flow.speeds",
+            "speeds must be positive and increasing",
+        ));
+    }
+    Ok(())
+}
+
+/// Assemble a sweep result: branches from the per-speed history of the
+/// branch roots, flutter points sorted by speed, the critical point.
+pub(super) fn finish(
+    speeds: &[f64],
+    history: &[Vec<c64>],
+    mut flutter: Vec<FlutterPoint>,
+    divergence: Option<Divergence>,
+    evaluations: usize,
+    solver: &str,
+    full_checks: usize,
+) -> Result<SweepResult> {
+    let nb = history.first().map_or(0, Vec::len);
     let branches: Vec<Branch> = (0..nb)
         .map(|b| Branch {
             mode: b,
@@ -502,73 +602,6 @@ pub fn sweep(
                 .collect(),
         })
         .collect();
-    // Flutter crossings.
-    let mut flutter = Vec::new();
-    let mut refined: Vec<(f64, c64)> = Vec::new();
-    #[allow(clippy::needless_range_loop)] // b indexes every row of history
-    for b in 0..nb {
-        for k in 1..speeds.len() {
-            let (la, lb) = (history[k - 1][b], history[k][b]);
-            if (la.re < 0.0) != (lb.re < 0.0) && la.im > 0.0 && lb.im > 0.0 {
-                let (u, l) = refine_flutter(
-                    src,
-                    (speeds[k - 1], la),
-                    (speeds[k], lb),
-                    params,
-                    &mut evals,
-                )?;
-                flutter.push(FlutterPoint {
-                    speed: u,
-                    frequency_hz: l.im / (2.0 * std::f64::consts::PI),
-                    branch: b,
-                    kind: if la.re < 0.0 { "onset" } else { "offset" }.into(),
-                    error_estimate: 0.0,
-                });
-                refined.push((u, l));
-            }
-        }
-    }
-    // Divergence.
-    let mut divergence = None;
-    if let Some(k) = roots.iter().position(divergent) {
-        if k == 0 {
-            divergence = Some(Divergence {
-                speed: speeds[0],
-                error_estimate: 0.0,
-            });
-        } else {
-            let (mut a, mut b) = (speeds[k - 1], speeds[k]);
-            while b - a > params.speed_tolerance {
-                let m = 0.5 * (a + b);
-                evals += 1;
-                if divergent(&src.roots(m)?) {
-                    b = m;
-                } else {
-                    a = m;
-                }
-            }
-            divergence = Some(Divergence {
-                speed: 0.5 * (a + b),
-                error_estimate: 0.0,
-            });
-        }
-    }
-    let mut full_checks = 0;
-    if let Some(full) = check {
-        for (f, &(u, l)) in flutter.iter_mut().zip(&refined) {
-            let (v, lv, est, n) = verify_flutter(src, full, u, l, params)?;
-            full_checks += n;
-            f.speed = v;
-            f.frequency_hz = lv.im / (2.0 * std::f64::consts::PI);
-            f.error_estimate = est;
-        }
-        if let Some(d) = divergence.as_mut() {
-            let (v, est, n) = verify_divergence(full, d.speed, params)?;
-            full_checks += n;
-            d.speed = v;
-            d.error_estimate = est;
-        }
-    }
     flutter.sort_by(|a, b| a.speed.total_cmp(&b.speed));
     let first_onset = flutter.iter().find(|f| f.kind == "onset");
     let critical = match (first_onset, &divergence) {
@@ -605,8 +638,8 @@ pub fn sweep(
         flutter,
         divergence,
         critical,
-        evaluations: evals,
-        solver: if check.is_some() { "fast" } else { "full" }.into(),
+        evaluations,
+        solver: solver.into(),
         aero_order: 0,
         full_checks,
     })

@@ -2,9 +2,8 @@
 //! lattice → Eq. (20) → sweep. Only plain data flows between the stages.
 
 use crate::aero::{AeroModel, DiscreteSystem, ModalSamples};
-use crate::aeroelastic::reduced::ReducedAero;
 use crate::aeroelastic::{
-    self, AeroOperator, Precomputed, Scheme, Solver, Structure, SweepResult, TrackParams,
+    self, AeroOperator, FastAero, Precomputed, Scheme, Solver, Structure, SweepResult, TrackParams,
 };
 use crate::case::Case;
 use crate::coupling::SystemModes;
@@ -87,8 +86,9 @@ pub struct AeroBasis {
     pub offsets: Vec<usize>,
     /// The full-order operator products in q.
     pub pre: Precomputed,
-    /// The balanced reduced lattice in q (fast path), if built.
-    pub rom: Option<ReducedAero>,
+    /// The balanced reduced lattice and the Hessenberg check in q (fast
+    /// path), if built.
+    pub rom: Option<FastAero>,
 }
 
 /// Build the lattice of `case` and its operator in component-mode
@@ -113,11 +113,7 @@ pub fn aero_basis(
     let disc = aero.discrete_system(&samples)?;
     let pre = Precomputed::new(&aero_operator(&disc))?;
     let rom = match solver {
-        Solver::Fast => Some(ReducedAero::new(
-            &pre,
-            aeroelastic::ROM_TOLERANCE,
-            pre.n_gamma(),
-        )?),
+        Solver::Fast => Some(FastAero::new(&pre, aeroelastic::ROM_TOLERANCE)?),
         Solver::Full => None,
     };
     Ok(AeroBasis { offsets, pre, rom })
@@ -129,8 +125,8 @@ pub struct FlutterModel {
     pub structure: Structure,
     /// The full-order lattice products in the R system modes.
     pub pre: Precomputed,
-    /// The reduced lattice in the R system modes (fast path).
-    pub rom: Option<ReducedAero>,
+    /// The reduced lattice and its check in the R system modes (fast path).
+    pub rom: Option<FastAero>,
 }
 
 /// The flutter model of a configuration from its system modes and the
@@ -361,7 +357,7 @@ mod tests {
     fn duke_sweep_probe() {
         let case = Case::duke();
         let t = std::time::Instant::now();
-        let speeds: Vec<f64> = (0..=14).map(|k| 5.0 + 2.5 * k as f64).collect();
+        let speeds: Vec<f64> = case.speeds();
         let comps = crate::pipeline::component_modes(&case).unwrap();
         let system = crate::pipeline::system_modes(&case, &comps).unwrap();
         let basis = aero_basis(&case, &comps, Solver::Fast).unwrap();
@@ -395,6 +391,40 @@ mod tests {
         }
     }
 
+    /// Probe (not run by default): time of the fast 141-speed duke sweep.
+    #[test]
+    #[ignore]
+    fn duke_fast_timing_probe() {
+        let case = Case::duke();
+        let speeds: Vec<f64> = case.speeds();
+        let comps = crate::pipeline::component_modes(&case).unwrap();
+        let system = crate::pipeline::system_modes(&case, &comps).unwrap();
+        let t = std::time::Instant::now();
+        let basis = aero_basis(&case, &comps, Solver::Full).unwrap();
+        eprintln!("lattice + Precomputed {:?}", t.elapsed());
+        let t = std::time::Instant::now();
+        let _ = aeroelastic::reduced::ReducedAero::new(&basis.pre, 1e-4, 2000).unwrap();
+        eprintln!("balanced truncation {:?}", t.elapsed());
+        let t = std::time::Instant::now();
+        let _ = aeroelastic::hessenberg::HessenbergAero::new(&basis.pre).unwrap();
+        eprintln!("hessenberg {:?}", t.elapsed());
+        let t = std::time::Instant::now();
+        let basis = aero_basis(&case, &comps, Solver::Fast).unwrap();
+        eprintln!("basis {:?}", t.elapsed());
+        let model = flutter_model(&case, &system, &basis).unwrap();
+        for _ in 0..3 {
+            let t = std::time::Instant::now();
+            let fast = sweep_model(&model, 1.225, &speeds, Scheme::Exact, &|_| {}).unwrap();
+            eprintln!(
+                "fast {:?}: evals {} checks {} crit {:?}",
+                t.elapsed(),
+                fast.evaluations,
+                fast.full_checks,
+                fast.critical
+            );
+        }
+    }
+
     /// Probe (not run by default): share of the eigensolver in one speed.
     #[test]
     #[ignore]
@@ -415,7 +445,8 @@ mod tests {
                         .transition(&model.structure, 20.0, 1.225, Scheme::Exact)
                         .unwrap()
                 } else {
-                    rom.transition(&model.structure, 20.0, 1.225, Scheme::Exact)
+                    rom.reduced
+                        .transition(&model.structure, 20.0, 1.225, Scheme::Exact)
                         .unwrap()
                 };
                 tb += t.elapsed().as_secs_f64();

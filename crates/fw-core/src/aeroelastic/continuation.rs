@@ -1,0 +1,396 @@
+//! The fast sweep: every branch continued speed by speed by Newton's method
+//! on the condensed reduced system ([`super::transfer`]) instead of all
+//! roots at every speed ([`super::sweep::sweep`]).
+//!
+//! Same branches, flutter/divergence refinement and output as the dense
+//! sweep. A continuation step predicts each branch root by the secant,
+//! converges it by Newton and is accepted only if
+//!
+//! 1. Newton converged for every branch,
+//! 2. `|λ₁ − prediction| ≤ max_jump · (|λ₀| + 1)` ([`TrackParams::max_jump`]),
+//! 3. the mode is continuous: MAC of the structural null vectors
+//!    `≥ MIN_MAC`,
+//! 4. no other branch's new root is within [`TrackParams::ambiguity`] times
+//!    that distance of the prediction (two branches never share a root).
+//!
+//! Otherwise the step is halved (up to [`TrackParams::max_bisections`]);
+//! at the deepest level all roots of the dense reduced map are computed
+//! there and assigned nearest-first, the dense sweep's rule.
+//!
+//! Divergence is found from the sign of `det T(1)` per grid speed, which
+//! counts the real roots beyond z = 1 of the whole coupled system (not only
+//! the tracked ones). Every flutter and divergence point gets an error
+//! estimate `|δλ| / |∂ Re λ/∂U|` from the reduced lattice's H∞ bound; a
+//! point whose estimate exceeds [`TrackParams::speed_tolerance`] is checked
+//! (and if needed refined) on the full-order model.
+
+use faer::c64;
+
+use crate::error::{Error, Result};
+
+use super::sweep::{
+    self, RootSource, Roots, SweepResult, TrackParams, assign, check_speeds, divergence_point,
+    flutter_points, nearest, verify_divergence, verify_flutter,
+};
+use super::transfer::{BranchRoot, mac};
+
+/// Newton from a set of guesses at one continuation point (`None` where it failed).
+type Solve<'a> = dyn Fn(&[c64]) -> Result<Vec<Option<BranchRoot>>> + 'a;
+/// The same at a given continuation parameter (speed or air fraction).
+type SolveAt<'a> = dyn Fn(f64, &[c64]) -> Result<Vec<Option<BranchRoot>>> + 'a;
+
+/// Smallest MAC between a branch's null vectors at two consecutive
+/// continuation points for the step to count as continuous.
+pub const MIN_MAC: f64 = 0.8;
+
+/// Branch roots by Newton at one speed (the fast path's per-speed work).
+pub trait BranchSolver: Sync {
+    /// The roots nearest each guess [1/s] at `speed` [m/s] with the air
+    /// density scaled by `air` ∈ [0, 1]; `None` where Newton failed.
+    fn solve(&self, speed: f64, air: f64, guesses: &[c64]) -> Result<Vec<Option<BranchRoot>>>;
+    /// Whether an odd number of real roots lies beyond z = 1 at `speed`.
+    fn divergent(&self, speed: f64) -> Result<bool>;
+    /// All roots of the same model at `speed` (dense fallback).
+    fn dense(&self) -> &dyn RootSource;
+    /// The full-order root nearest a converged `root` at `speed`.
+    fn full_root(&self, speed: f64, root: &BranchRoot) -> Result<c64>;
+    /// Another root than `found` (and its conjugate) by deflated Newton
+    /// from `guess`, if one converges without leaving the disc of `radius`
+    /// [1/s] around the guess.
+    fn partner(
+        &self,
+        speed: f64,
+        air: f64,
+        guess: c64,
+        found: c64,
+        radius: f64,
+    ) -> Result<Option<c64>>;
+}
+
+/// The branch roots and their null vectors at one continuation point.
+#[derive(Clone)]
+struct State {
+    lam: Vec<c64>,
+    vec: Vec<Vec<c64>>,
+}
+
+/// Whether a root is heavily damped (|Im λ| < |Re λ|), where a complex
+/// pair can meet on the real axis and split into two nearby real roots.
+fn near_real(l: c64) -> bool {
+    l.im.abs() < l.re.abs()
+}
+
+/// The accepted new state if the step passes the four tests of the module
+/// doc. A heavily damped root, which moves among the lattice's real lag
+/// roots, must in addition (5) lead back to its old root by Newton at the
+/// old point (`back`), and the fourth test also looks for its nearest other
+/// root by deflated Newton (`partner(b, found)`), so that a split on the
+/// real axis is resolved as the dense sweep resolves it.
+fn accept(
+    pred: &[c64],
+    scale: &[f64],
+    old: &State,
+    sol: &[Option<BranchRoot>],
+    p: &TrackParams,
+    partner: &dyn Fn(usize, c64, f64) -> Result<Option<c64>>,
+    back: &Solve<'_>,
+) -> Result<Option<State>> {
+    let mut lam = Vec::with_capacity(pred.len());
+    let mut vec = Vec::with_capacity(pred.len());
+    for (b, s) in sol.iter().enumerate() {
+        let Some(r) = s.as_ref() else { return Ok(None) };
+        if (r.lambda - pred[b]).norm() > p.max_jump * scale[b] {
+            return Ok(None);
+        }
+        if mac(&old.vec[b], &r.right) < MIN_MAC {
+            return Ok(None);
+        }
+        lam.push(r.lambda);
+        vec.push(r.right.clone());
+    }
+    for b in 0..lam.len() {
+        let d1 = (lam[b] - pred[b]).norm();
+        for (o, l) in lam.iter().enumerate() {
+            if o != b {
+                let d2 = (l - pred[b]).norm();
+                if d2 < p.ambiguity * d1 || (l - lam[b]).norm() <= 1e-9 * scale[b] {
+                    return Ok(None);
+                }
+            }
+        }
+        if near_real(lam[b]) || near_real(old.lam[b]) {
+            let home = back(&[lam[b]])?.pop().flatten();
+            if !home.is_some_and(|h| (h.lambda - old.lam[b]).norm() <= 1e-6 * scale[b]) {
+                return Ok(None);
+            }
+            if let Some(l2) = partner(b, lam[b], 2.0 * p.ambiguity * d1 + 1e-9 * scale[b])?
+                .filter(|l2| (l2 - lam[b]).norm() > 1e-8 * scale[b])
+            {
+                let d2 = (l2 - pred[b]).norm().min((l2.conj() - pred[b]).norm());
+                if d2 < p.ambiguity * d1 {
+                    return Ok(None);
+                }
+            }
+        }
+    }
+    Ok(Some(State { lam, vec }))
+}
+
+/// One continuation step of every branch from `t0` to `t1` (speed, or air
+/// fraction during the start-up homotopy); returns the new state and the
+/// secant slopes.
+#[allow(clippy::too_many_arguments)]
+fn step(
+    solve: &SolveAt<'_>,
+    dense: &dyn Fn(f64) -> Result<Roots>,
+    partner: &dyn Fn(f64, c64, c64, f64) -> Result<Option<c64>>,
+    t0: f64,
+    old: &State,
+    slope: &[c64],
+    t1: f64,
+    p: &TrackParams,
+    depth: usize,
+    evals: &mut usize,
+) -> Result<(State, Vec<c64>)> {
+    let h = t1 - t0;
+    let pred: Vec<c64> = old.lam.iter().zip(slope).map(|(l, s)| l + s * h).collect();
+    let scale: Vec<f64> = old.lam.iter().map(|l| l.norm() + 1.0).collect();
+    *evals += 1;
+    let sol = solve(t1, &pred)?;
+    let near = |b: usize, found: c64, radius: f64| partner(t1, pred[b], found, radius);
+    let back = |g: &[c64]| solve(t0, g);
+    let new = match accept(&pred, &scale, old, &sol, p, &near, &back)? {
+        Some(s) => s,
+        None if depth < p.max_bisections => {
+            let tm = 0.5 * (t0 + t1);
+            let (sm, slm) = step(
+                solve,
+                dense,
+                partner,
+                t0,
+                old,
+                slope,
+                tm,
+                p,
+                depth + 1,
+                evals,
+            )?;
+            return step(
+                solve,
+                dense,
+                partner,
+                tm,
+                &sm,
+                &slm,
+                t1,
+                p,
+                depth + 1,
+                evals,
+            );
+        }
+        None => {
+            // Deepest level: the dense sweep's nearest-first assignment on
+            // all roots, then Newton from them for the null vectors.
+            let roots = dense(t1)?;
+            let pick = assign(&pred, &roots)?;
+            let lam: Vec<c64> = pick.iter().map(|&k| roots.lambda[k]).collect();
+            let again = solve(t1, &lam)?;
+            let vec = again
+                .iter()
+                .zip(&old.vec)
+                .map(|(r, v)| r.as_ref().map_or_else(|| v.clone(), |r| r.right.clone()))
+                .collect();
+            State { lam, vec }
+        }
+    };
+    let s1 = new
+        .lam
+        .iter()
+        .zip(&old.lam)
+        .map(|(a, b)| (a - b) / h)
+        .collect();
+    Ok((new, s1))
+}
+
+/// The root of one branch at `speed` nearest `guess` by Newton, falling
+/// back to the dense reduced roots if Newton fails.
+fn root_near(
+    solver: &dyn BranchSolver,
+    speed: f64,
+    guess: c64,
+    evals: &mut usize,
+) -> Result<BranchRoot> {
+    *evals += 1;
+    if let Some(r) = solver.solve(speed, 1.0, &[guess])?.pop().flatten() {
+        return Ok(r);
+    }
+    let l = nearest(solver.dense(), speed, guess, evals)?;
+    solver
+        .solve(speed, 1.0, &[l])?
+        .pop()
+        .flatten()
+        .ok_or_else(|| Error::NoConvergence {
+            what: format!("Newton on a branch root at {speed} m/s, even from the dense root"),
+            iterations: 0,
+        })
+}
+
+/// The fast sweep over `speeds` [m/s]: branches from `structural` (one
+/// structural root per system mode, Im ≥ 0) continued by `solver`, flutter
+/// and divergence points estimated against — and where needed checked on —
+/// the full-order model `full`.
+pub fn sweep_continued(
+    solver: &dyn BranchSolver,
+    full: &dyn RootSource,
+    speeds: &[f64],
+    structural: &[c64],
+    params: &TrackParams,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<SweepResult> {
+    check_speeds(speeds)?;
+    let mut evals = 0usize;
+    let u0 = speeds[0];
+    // Start: the structural roots with no air (one dense solve, assigned
+    // nearest-first as in the dense sweep), then a homotopy in density.
+    let no_air = solver.dense().roots_with_air(u0, 0.0)?;
+    evals += 1;
+    let pick0 = assign(structural, &no_air)?;
+    let lam0: Vec<c64> = pick0.iter().map(|&k| no_air.lambda[k]).collect();
+    let start = solver.solve(u0, 0.0, &lam0)?;
+    let vec0 = start
+        .into_iter()
+        .enumerate()
+        .map(|(b, r)| {
+            r.map(|r| r.right).ok_or_else(|| Error::NoConvergence {
+                what: format!("Newton on structural root {} with no air", b + 1),
+                iterations: 0,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let mut state = State {
+        lam: lam0,
+        vec: vec0,
+    };
+    let nb = structural.len();
+    let by_air = |a: f64, g: &[c64]| solver.solve(u0, a, g);
+    let dense_air = |a: f64| solver.dense().roots_with_air(u0, a);
+    let partner_air = |a: f64, g: c64, f: c64, rad: f64| solver.partner(u0, a, g, f, rad);
+    let mut slope = vec![c64::new(0.0, 0.0); nb];
+    let n_air = 8;
+    for j in 1..=n_air {
+        let (a0, a1) = ((j - 1) as f64 / n_air as f64, j as f64 / n_air as f64);
+        let (s1, sl) = step(
+            &by_air,
+            &dense_air,
+            &partner_air,
+            a0,
+            &state,
+            &slope,
+            a1,
+            params,
+            0,
+            &mut evals,
+        )?;
+        state = s1;
+        slope = sl;
+    }
+    let by_speed = |u: f64, g: &[c64]| solver.solve(u, 1.0, g);
+    let dense_speed = |u: f64| solver.dense().roots(u);
+    let partner_speed = |u: f64, g: c64, f: c64, rad: f64| solver.partner(u, 1.0, g, f, rad);
+    let mut slope = vec![c64::new(0.0, 0.0); nb];
+    let mut history = vec![state.lam.clone()];
+    let mut first_divergent = if solver.divergent(u0)? { Some(0) } else { None };
+    progress(1);
+    for k in 1..speeds.len() {
+        let (s1, sl) = step(
+            &by_speed,
+            &dense_speed,
+            &partner_speed,
+            speeds[k - 1],
+            &state,
+            &slope,
+            speeds[k],
+            params,
+            0,
+            &mut evals,
+        )?;
+        state = s1;
+        slope = sl;
+        history.push(state.lam.clone());
+        if first_divergent.is_none() && solver.divergent(speeds[k])? {
+            first_divergent = Some(k);
+        }
+        progress(1);
+    }
+    let mut flutter = flutter_points(speeds, &history, params, &mut |_, u, g| {
+        root_near(solver, u, g, &mut evals).map(|r| r.lambda)
+    })?;
+    let mut divergence = divergence_point(speeds, first_divergent, params, &mut |u| {
+        evals += 1;
+        solver.divergent(u)
+    })?;
+    // Error estimates against the full-order roots (Rayleigh functional on
+    // the Hessenberg lattice); the dense full-order check only where the
+    // estimate is not within the tolerance.
+    let mut full_checks = 0;
+    let h = 0.01;
+    for f in &mut flutter {
+        let u = f.speed;
+        let guess = c64::new(0.0, 2.0 * std::f64::consts::PI * f.frequency_hz);
+        let r = root_near(solver, u, guess, &mut evals)?;
+        let rp = root_near(solver, u + h, r.lambda, &mut evals)?;
+        let rm = root_near(solver, u - h, r.lambda, &mut evals)?;
+        let dg = (rp.lambda.re - rm.lambda.re) / (2.0 * h);
+        let lf = solver.full_root(u, &r)?;
+        let est = if dg.abs() > 0.0 {
+            (lf.re / dg).abs()
+        } else {
+            f64::INFINITY
+        };
+        if est <= params.speed_tolerance && (lf - r.lambda).norm() <= 0.05 * r.lambda.norm() {
+            f.speed = u;
+            f.frequency_hz = lf.im / (2.0 * std::f64::consts::PI);
+            f.error_estimate = est;
+        } else {
+            let (v, lv, e, n) = verify_flutter(full, u, r.lambda, dg, params)?;
+            full_checks += n;
+            f.speed = v;
+            f.frequency_hz = lv.im / (2.0 * std::f64::consts::PI);
+            f.error_estimate = e;
+        }
+    }
+    if let Some(d) = divergence.as_mut() {
+        let u = d.speed;
+        let est = if u > speeds[0] {
+            let r = root_near(solver, u, c64::new(0.0, 0.0), &mut evals)?;
+            let rp = root_near(solver, u + h, r.lambda, &mut evals)?;
+            let rm = root_near(solver, u - h, r.lambda, &mut evals)?;
+            let dl = (rp.lambda.re - rm.lambda.re) / (2.0 * h);
+            let lf = solver.full_root(u, &r)?;
+            if dl.abs() > 0.0 && r.lambda.im == 0.0 {
+                (lf.re / dl).abs()
+            } else {
+                f64::INFINITY
+            }
+        } else {
+            f64::INFINITY
+        };
+        if est <= params.speed_tolerance {
+            d.error_estimate = est;
+        } else {
+            let (v, e, n) = verify_divergence(full, u, params)?;
+            full_checks += n;
+            d.speed = v;
+            d.error_estimate = e;
+        }
+    }
+    sweep::finish(
+        speeds,
+        &history,
+        flutter,
+        divergence,
+        evals,
+        "fast",
+        full_checks,
+    )
+}

@@ -1,0 +1,116 @@
+//! Issue 7's accuracy requirement for the fast path (Newton continuation on
+//! the balanced reduced lattice, points checked on the full-order
+//! Hessenberg lattice): on the duke case, a hump-mode configuration
+//! (θ_C = 30°, docs/flutter_validation.md) and a large fold angle (θ_B = 70°,
+//! the paper's Fig. 14 configuration), the critical flutter and divergence
+//! speeds equal the dense full-order sweep's to 0.01 m/s, every flutter
+//! point's error estimate covers its actual difference, and the branch
+//! roots agree to 0.1 % (|λ_fast − λ_full| / |λ_full| at every grid speed).
+//!
+//! The reference is foldwing's own dense full-order sweep (the paper's
+//! per-speed eigenproblem of Eq. 20), not a published value.
+
+use fw_core::aeroelastic::{Scheme, Solver, SweepResult};
+use fw_core::case::Case;
+use fw_core::pipeline::{self, FlutterModel};
+
+fn both(overrides: &[(&str, &str)], speeds: &[f64]) -> (SweepResult, SweepResult) {
+    let ov: Vec<(String, String)> = overrides
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    let case = Case::duke().with_overrides(&ov).unwrap();
+    let comps = pipeline::component_modes(&case).unwrap();
+    let system = pipeline::system_modes(&case, &comps).unwrap();
+    let basis = pipeline::aero_basis(&case, &comps, Solver::Fast).unwrap();
+    let model = pipeline::flutter_model(&case, &system, &basis).unwrap();
+    let rho = case.flow.density;
+    let fast = pipeline::sweep_model(&model, rho, speeds, Scheme::Exact, &|_| {}).unwrap();
+    let full_model = FlutterModel { rom: None, ..model };
+    let full = pipeline::sweep_model(&full_model, rho, speeds, Scheme::Exact, &|_| {}).unwrap();
+    (fast, full)
+}
+
+fn assert_agree(name: &str, fast: &SweepResult, full: &SweepResult) {
+    assert_eq!(fast.solver, "fast");
+    assert_eq!(full.solver, "full");
+    assert_eq!(
+        fast.flutter.len(),
+        full.flutter.len(),
+        "{name}: flutter points {:?} vs {:?}",
+        fast.flutter,
+        full.flutter
+    );
+    for (a, b) in fast.flutter.iter().zip(&full.flutter) {
+        let d = (a.speed - b.speed).abs();
+        eprintln!(
+            "{name}: branch {} {} fast {:.4} full {:.4} m/s (|Δ| {d:.1e}, estimate {:.1e}), {:.3} vs {:.3} Hz",
+            a.branch, a.kind, a.speed, b.speed, a.error_estimate, a.frequency_hz, b.frequency_hz
+        );
+        assert_eq!((a.branch, &a.kind), (b.branch, &b.kind), "{name}");
+        assert!(d <= 0.01, "{name}: {a:?} vs {b:?}");
+        // The estimate measures the distance to the full-order zero; the
+        // full sweep's own point is within its 0.005 m/s bracket of it.
+        assert!(
+            d <= a.error_estimate + 0.005,
+            "{name}: estimate {a:?} vs {b:?}"
+        );
+    }
+    match (&fast.divergence, &full.divergence) {
+        (None, None) => {}
+        (Some(a), Some(b)) => assert!((a.speed - b.speed).abs() <= 0.01, "{name}: {a:?} {b:?}"),
+        other => panic!("{name}: divergence {other:?}"),
+    }
+    match (&fast.critical, &full.critical) {
+        (None, None) => {}
+        (Some(a), Some(b)) => {
+            assert_eq!(a.kind, b.kind);
+            assert!((a.speed - b.speed).abs() <= 0.01, "{name}: {a:?} {b:?}");
+        }
+        other => panic!("{name}: critical {other:?}"),
+    }
+    let mut worst = (0.0f64, 0, 0.0);
+    for (bf, bb) in fast.branches.iter().zip(&full.branches) {
+        for k in 0..fast.speeds.len() {
+            let w = 2.0 * std::f64::consts::PI;
+            let (gf, ff) = (bf.damping[k], w * bf.frequency_hz[k]);
+            let (gb, fb) = (bb.damping[k], w * bb.frequency_hz[k]);
+            let rel = ((gf - gb).powi(2) + (ff - fb).powi(2)).sqrt() / (gb * gb + fb * fb).sqrt();
+            if rel > worst.0 {
+                worst = (rel, bf.mode, fast.speeds[k]);
+            }
+        }
+    }
+    eprintln!(
+        "{name}: worst branch root difference {:.2e} (branch {}, {} m/s)",
+        worst.0, worst.1, worst.2
+    );
+    assert!(worst.0 <= 1e-3, "{name}: {worst:?}");
+}
+
+#[test]
+fn fast_matches_full_duke() {
+    let speeds: Vec<f64> = (0..=35).map(|k| 5.0 + k as f64).collect();
+    let (fast, full) = both(&[], &speeds);
+    assert!(fast.critical.is_some());
+    assert_agree("duke", &fast, &full);
+}
+
+#[test]
+fn fast_matches_full_hump_theta_c_30() {
+    let speeds: Vec<f64> = (0..=20).map(|k| 30.0 + 0.5 * k as f64).collect();
+    let (fast, full) = both(&[("C.fold_angle", "30.0")], &speeds);
+    assert!(
+        fast.flutter.iter().any(|f| f.kind == "offset"),
+        "{:?}",
+        fast.flutter
+    );
+    assert_agree("theta_C = 30", &fast, &full);
+}
+
+#[test]
+fn fast_matches_full_large_fold_theta_b_70() {
+    let speeds: Vec<f64> = (0..=35).map(|k| 5.0 + k as f64).collect();
+    let (fast, full) = both(&[("B.fold_angle", "70.0")], &speeds);
+    assert_agree("theta_B = 70", &fast, &full);
+}
