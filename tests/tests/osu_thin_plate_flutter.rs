@@ -219,4 +219,23 @@ fn osu_thin_plate_flutter_matches_nastran() {
         "divergence {:.3} m/s vs Nastran {U_D_REF}",
         div.speed
     );
+    // The fast path's divergence (sign of det T(1), bisection, checked on the
+    // full Hessenberg lattice) against the dense full-order sweep (issue 7:
+    // equal to 0.01 m/s, with an error estimate that covers the difference).
+    let coarse_full = pipeline::sweep(
+        &plate(10, 18, 6),
+        &grid(14.0, 23.0, 1.0),
+        Solver::Full,
+        Scheme::Exact,
+        &|_| {},
+    )
+    .expect("coarse full-order sweep");
+    let dfull = coarse_full.divergence.expect("full-order divergence");
+    let d = (div.speed - dfull.speed).abs();
+    eprintln!(
+        "c/10: divergence fast {:.4} vs full {:.4} m/s (|Δ| {d:.1e}, estimate {:.1e})",
+        div.speed, dfull.speed, div.error_estimate
+    );
+    assert!(d <= 0.01, "{div:?} vs {dfull:?}");
+    assert!(d <= div.error_estimate + 0.005, "{div:?} vs {dfull:?}");
 }

@@ -16,7 +16,8 @@
 //! states with the largest Hankel singular values σ_i; the feed-through
 //! terms stay exact. The H∞ error of the aerodynamic transfer function is
 //! bounded by `2 Σ_{i>r} σ_i`, and r is chosen so that this bound is below
-//! `tolerance · σ_1`. Gramians by the doubling (squared Smith) iteration.
+//! `tolerance · σ_1`. Gramians by the doubling (squared Smith) iteration,
+//! the observability one as a low-rank factor.
 //!
 //! Coupled with the structure (`x⁺ = Φx + ρU G y`, `u = S_U x`,
 //! `S_U = diag(I, U I)`):
@@ -132,30 +133,110 @@ fn pole_residue(
     Ok((poles, Cp, Bp))
 }
 
-/// Solution of the Stein equation `X = A X Aᵀ + B Bᵀ` by doubling.
-fn stein(A: &Mat<f64>, B: &Mat<f64>, what: &str) -> Result<Mat<f64>> {
+/// Column compression of a factor: L̃ with `L̃ L̃ᵀ = K Kᵀ` up to the
+/// directions whose squared singular value is below 1e-14 of the largest
+/// (the resolution of the old dense Gramian factor), from the eigen-
+/// decomposition of the small Gram matrix `KᵀK`.
+fn compress(K: &Mat<f64>) -> Result<Mat<f64>> {
+    let G = K.transpose() * K;
+    let m = G.nrows();
+    let sym = Mat::<f64>::from_fn(m, m, |i, j| 0.5 * (G[(i, j)] + G[(j, i)]));
+    let evd = sym
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|e| Error::Numerical {
+            what: format!("Gramian factor compression: {e:?}"),
+        })?;
+    let s = evd.S().column_vector();
+    let smax = (0..m).map(|k| s[k]).fold(0.0, f64::max);
+    let keep: Vec<usize> = (0..m).filter(|&k| s[k] > 1e-14 * smax).collect();
+    let U = Mat::<f64>::from_fn(m, keep.len(), |i, j| evd.U()[(i, keep[j])]);
+    Ok(K * U)
+}
+
+/// Both Gramians of `(A, B, C)` by doubling with shared squarings
+/// `A_{k+1} = A_k²`:
+///
+/// - controllability `P = A P Aᵀ + B Bᵀ`, dense: `P_{k+1} = P_k + A_k P_k A_kᵀ`
+///   (only the lower half of the symmetric update is multiplied out);
+/// - observability `Q = Aᵀ Q A + Cᵀ C` as a low-rank factor `Q = L Lᵀ`:
+///   `L_{k+1} = compress([L_k, A_kᵀ L_k])`.
+///
+/// The three products of an iteration run in parallel (rayon), each
+/// sequential inside, so the result does not depend on the thread count.
+fn gramians(A: &Mat<f64>, B: &Mat<f64>, C: &Mat<f64>) -> Result<(Mat<f64>, Mat<f64>)> {
+    use faer::linalg::matmul::triangular::{BlockStructure, matmul};
+    let n = A.nrows();
     let mut Ak = A.clone();
-    let mut X = B * B.transpose();
-    for it in 0..60 {
-        let AX = &Ak * &X;
-        let inc = &AX * Ak.transpose();
-        let (ni, nx) = (inc.norm_l2(), X.norm_l2());
-        X += &inc;
-        if !(ni.is_finite() && nx.is_finite()) {
-            return Err(Error::Numerical {
-                what: format!("{what} Gramian diverged (is the lattice unstable?)"),
+    let mut P = B * B.transpose();
+    let mut L = compress(&C.transpose().to_owned())?;
+    let (mut p_done, mut q_done) = (false, false);
+    for _ in 0..60 {
+        let square = || &Ak * &Ak;
+        let p_step = || -> Option<Mat<f64>> {
+            if p_done {
+                return None;
+            }
+            let Y = &Ak * &P;
+            let mut inc = Mat::<f64>::zeros(n, n);
+            matmul(
+                inc.as_mut(),
+                BlockStructure::TriangularLower,
+                faer::Accum::Replace,
+                Y.as_ref(),
+                BlockStructure::Rectangular,
+                Ak.transpose(),
+                BlockStructure::Rectangular,
+                1.0,
+                faer::Par::Seq,
+            );
+            for j in 0..n {
+                for i in 0..j {
+                    inc[(i, j)] = inc[(j, i)];
+                }
+            }
+            Some(inc)
+        };
+        let q_step = || -> Option<Mat<f64>> {
+            if q_done {
+                return None;
+            }
+            Some(Ak.transpose() * &L)
+        };
+        let (A2, (inc, W)) = rayon::join(square, || rayon::join(p_step, q_step));
+        if let Some(inc) = inc {
+            let (ni, nx) = (inc.norm_l2(), P.norm_l2());
+            if !(ni.is_finite() && nx.is_finite()) {
+                return Err(Error::Numerical {
+                    what: "controllability Gramian diverged (is the lattice unstable?)".into(),
+                });
+            }
+            P += &inc;
+            p_done = ni <= 1e-15 * nx;
+        }
+        if let Some(W) = W {
+            let (nw, nl) = (W.squared_norm_l2(), L.squared_norm_l2());
+            if !(nw.is_finite() && nl.is_finite()) {
+                return Err(Error::Numerical {
+                    what: "observability Gramian diverged (is the lattice unstable?)".into(),
+                });
+            }
+            let K = Mat::<f64>::from_fn(n, L.ncols() + W.ncols(), |i, j| {
+                if j < L.ncols() {
+                    L[(i, j)]
+                } else {
+                    W[(i, j - L.ncols())]
+                }
             });
+            L = compress(&K)?;
+            q_done = nw <= 1e-15 * nl;
         }
-        if ni <= 1e-15 * nx {
-            return Ok(X);
+        if p_done && q_done {
+            return Ok((P, L));
         }
-        Ak = &Ak * &Ak;
-        if it == 59 {
-            break;
-        }
+        Ak = A2;
     }
     Err(Error::NoConvergence {
-        what: format!("{what} Gramian (doubling)"),
+        what: "Gramians of the lattice (doubling)".into(),
         iterations: 60,
     })
 }
@@ -194,17 +275,8 @@ impl ReducedAero {
             }
         });
         let MB = &pre.Ma * &Bin;
-        // The two Gramians in parallel (rayon), each sequential inside, so
-        // that the result does not depend on the number of threads.
-        let FgT = pre.Fg.transpose().to_owned();
-        let MaT = pre.Ma.transpose().to_owned();
-        let (P, Q) = rayon::join(
-            || stein(&pre.Ma, &MB, "controllability"),
-            || stein(&MaT, &FgT, "observability"),
-        );
-        let (P, Q) = (P?, Q?);
+        let (P, Lo) = gramians(&pre.Ma, &MB, &pre.Fg)?;
         let Lc = psd_factor(&P)?;
-        let Lo = psd_factor(&Q)?;
         let M = Lo.transpose() * &Lc;
         let svd = M.thin_svd().map_err(|e| Error::Numerical {
             what: format!("balanced truncation SVD: {e:?}"),

@@ -136,3 +136,90 @@ fn unresolved_mode_is_an_input_error() {
     let e = check_resolution(&st, 0.01, 5.0).unwrap_err();
     assert!(e.is_input() && e.to_string().contains("flow.speeds[0]"));
 }
+
+/// The condensed 2R × 2R system of the fast path: Newton from a perturbed
+/// eigenvalue converges to the eigenvalue of the dense reduced map S (the
+/// Schur complement is exact, [`transfer`]); the parity of the real roots
+/// beyond z = 1 equals the sign test det T(1) < 0; and the full-order
+/// correction on the Hessenberg lattice lands on the dense full-order
+/// eigenvalue to far below the reduction error.
+#[test]
+fn condensed_roots_match_dense_maps() {
+    let op = synthetic(40, 2, 0.7);
+    let pre = Precomputed::new(&op).unwrap();
+    let st = structure();
+    // A deliberately loose reduction, so the full-order correction matters.
+    let fast = FastAero::new(&pre, 1e-2).unwrap();
+    assert!(fast.order() < 40);
+    let rom = &fast.reduced;
+    let (speed, rho) = (20.0, 1.2);
+    let dt = pre.dt(speed);
+    let S = rom.transition(&st, speed, rho, Scheme::Exact).unwrap();
+    let dense = sweep::continuous_roots(speed, &eigenvalues(&S, "S").unwrap(), dt);
+    let full = FullOrder {
+        pre: &pre,
+        structure: &st,
+        density: rho,
+        scheme: Scheme::Exact,
+    };
+    let full_roots = full.roots(speed).unwrap();
+    let c = rom.coupling(&st, speed, rho, Scheme::Exact).unwrap();
+    let t = transfer::Condensed::new(rom, c);
+    let mut checked = 0;
+    for l in structural_roots(&st) {
+        // the dense reduced root nearest the structural one
+        let target = *dense
+            .lambda
+            .iter()
+            .min_by(|a, b| (*a - l).norm().total_cmp(&(*b - l).norm()))
+            .unwrap();
+        let guess = target * c64::new(1.0 + 1e-3, 1e-3);
+        let r = t.newton(guess).unwrap().expect("Newton converges");
+        assert!(
+            (r.lambda - target).norm() < 1e-8 * target.norm(),
+            "{} vs {target}",
+            r.lambda
+        );
+        // v is a null vector of T: |T v| ≪ |T|
+        let z = (r.lambda * dt).exp();
+        let (T, _) = t.t_and_derivative(z);
+        let v = Mat::<c64>::from_fn(r.right.len(), 1, |i, _| r.right[i]);
+        assert!((&T * &v).norm_l2() < 1e-8 * T.norm_l2());
+        // full-order correction vs the dense full-order root
+        let lf = t.full_root(&fast.full, &r).unwrap();
+        let exact = *full_roots
+            .lambda
+            .iter()
+            .min_by(|a, b| (*a - lf).norm().total_cmp(&(*b - lf).norm()))
+            .unwrap();
+        let rom_err = (r.lambda - exact).norm();
+        let corr_err = (lf - exact).norm();
+        assert!(
+            corr_err < 1e-3 * rom_err.max(1e-9) || corr_err < 1e-9 * exact.norm(),
+            "reduced {} full {exact} corrected {lf}",
+            r.lambda
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 2);
+    // Divergence parity against the dense roots, for several densities
+    // (both outcomes must occur for the test to mean anything).
+    let mut seen = [false, false];
+    for rho in [0.0, 1.2, 40.0, 400.0, 4000.0, 40000.0] {
+        let S = rom.transition(&st, speed, rho, Scheme::Exact).unwrap();
+        let z = eigenvalues(&S, "S").unwrap();
+        let beyond = z
+            .iter()
+            .filter(|v| v.im.abs() <= 1e-10 * v.norm() && v.re > 1.0)
+            .count();
+        let c = rom.coupling(&st, speed, rho, Scheme::Exact).unwrap();
+        let d = transfer::Condensed::new(rom, c).divergent().unwrap();
+        assert_eq!(
+            d,
+            beyond % 2 == 1,
+            "ρ = {rho}: {beyond} real roots beyond 1"
+        );
+        seen[usize::from(d)] = true;
+    }
+    assert!(seen[0] && seen[1], "{seen:?}");
+}
