@@ -10,8 +10,15 @@
 //!   or trapezoidal);
 //! - [`state_space`]: Eq. (20) as a pencil and as a one-step map, built once
 //!   per geometry and rescaled per speed;
-//! - [`sweep`]: roots per speed (parallel), branch tracking, flutter
-//!   onset/offset and divergence, refined to 0.01 m/s.
+//! - [`sweep`]: all roots per speed (dense, parallel over speeds), branch
+//!   tracking, flutter onset/offset and divergence, refined to 0.01 m/s —
+//!   the full-order reference path;
+//! - [`reduced`], [`hessenberg`]: the per-geometry products of the fast
+//!   path (balanced reduced lattice in pole–residue form; the full lattice
+//!   in Hessenberg form for its checks);
+//! - [`transfer`], [`continuation`]: the fast path per speed — Eq. (20)
+//!   condensed onto the 2R structural coordinates and Newton continuation
+//!   of the branch roots, with the same refinement and full-order checks.
 
 use faer::{Mat, c64};
 
@@ -33,8 +40,8 @@ pub use sweep::{Branch, Critical, Divergence, FlutterPoint, Roots, SweepResult, 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Solver {
-    /// Balanced reduced lattice per speed; flutter/divergence checked on the
-    /// full model ([`sweep_fast`]).
+    /// Newton continuation of the branch roots on the balanced reduced
+    /// lattice; flutter/divergence checked on the full model ([`sweep_fast`]).
     #[default]
     Fast,
     /// The dense full-order eigenproblem at every speed ([`sweep_full`]).

@@ -1,0 +1,86 @@
+//! Issue 7's scaling study: one 141-speed sweep of the duke case with the
+//! lattice refined in Δx by 1×, 2× and 4× (wake lengths kept in metres, so
+//! the wake panel counts double with each refinement; spanwise strips
+//! unchanged). Prints a markdown table: lattice size, per-geometry set-up
+//! (lattice and A⁻¹B, reduction, Hessenberg form), reduced order, the fast
+//! sweep and its cost per speed, and one dense full-order eigen-solve (the
+//! per-speed cost of the reference path).
+//!
+//! Run: `cargo bench --bench lattice_scaling` (≈ 5 min; the 4× set-up
+//! dominates). Plain timing, not criterion: each configuration is built
+//! once; the sweep is timed as the best of three.
+
+use std::time::Instant;
+
+use fw_core::aeroelastic::sweep::RootSource;
+use fw_core::aeroelastic::{FastAero, FullOrder, ROM_TOLERANCE, Scheme, Solver};
+use fw_core::case::Case;
+use fw_core::pipeline;
+
+fn main() {
+    faer::set_global_parallelism(faer::Par::Seq);
+    println!(
+        "| Δx refinement | n_Γ | lattice + A⁻¹B | reduction (r) | Hessenberg | fast sweep, 141 speeds | per speed | one full-order eigen-solve |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    for f in [1usize, 2, 4] {
+        let base = Case::duke();
+        let mut ov = vec![(
+            "lattice.panel_length".to_string(),
+            format!(
+                "{}",
+                base.lattice.panel_length.expect("duke sets panel_length") / f as f64
+            ),
+        )];
+        for c in &base.components {
+            let w = c.wake_panels.expect("duke sets wake_panels");
+            ov.push((format!("{}.wake_panels", c.name), format!("{}", w * f)));
+        }
+        let case = base.with_overrides(&ov).expect("refined case");
+        let comps = pipeline::component_modes(&case).unwrap();
+        let system = pipeline::system_modes(&case, &comps).unwrap();
+        let t = Instant::now();
+        let mut basis = pipeline::aero_basis(&case, &comps, Solver::Full).unwrap();
+        let t_lattice = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let red =
+            fw_core::aeroelastic::reduced::ReducedAero::new(&basis.pre, ROM_TOLERANCE, usize::MAX)
+                .unwrap();
+        let t_red = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let hess = fw_core::aeroelastic::hessenberg::HessenbergAero::new(&basis.pre).unwrap();
+        let t_hess = t.elapsed().as_secs_f64();
+        let r = red.order();
+        basis.rom = Some(FastAero {
+            reduced: red,
+            full: hess,
+        });
+        let model = pipeline::flutter_model(&case, &system, &basis).unwrap();
+        let speeds = case.speeds();
+        let mut best = f64::INFINITY;
+        let mut crit = None;
+        for _ in 0..3 {
+            let t = Instant::now();
+            let res =
+                pipeline::sweep_model(&model, case.flow.density, &speeds, Scheme::Exact, &|_| {})
+                    .unwrap();
+            best = best.min(t.elapsed().as_secs_f64());
+            crit = res.critical;
+        }
+        let full = FullOrder {
+            pre: &model.pre,
+            structure: &model.structure,
+            density: case.flow.density,
+            scheme: Scheme::Exact,
+        };
+        let t = Instant::now();
+        full.roots(20.0).unwrap();
+        let t_full = t.elapsed().as_secs_f64();
+        println!(
+            "| {f}× | {} | {t_lattice:.2} s | {t_red:.2} s ({r}) | {t_hess:.2} s | {best:.3} s | {:.2} ms | {t_full:.2} s |",
+            model.pre.n_gamma(),
+            1e3 * best / speeds.len() as f64
+        );
+        eprintln!("  {f}×: critical {crit:?}");
+    }
+}
