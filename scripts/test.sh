@@ -26,6 +26,7 @@ VIRTUAL_ENV="$PWD/.venv" PATH="$PWD/.venv/bin:$PATH" CARGO_TARGET_DIR="$PWD/targ
   .venv/bin/maturin develop --release --quiet
 echo "== Python tests"
 MPLBACKEND=Agg .venv/bin/python -m pytest tests/python -q
-# The scipy comparison (benches/compare_scipy.py) is a benchmark, run by hand;
+# The scipy comparison and the paper-studies timing (benches/*.py) are
+# benchmarks, run by hand;
 # here only checked to compile.
-.venv/bin/python -m py_compile benches/compare_scipy.py
+.venv/bin/python -m py_compile benches/compare_scipy.py benches/paper_studies.py

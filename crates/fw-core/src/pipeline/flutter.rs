@@ -462,4 +462,30 @@ mod tests {
             );
         }
     }
+
+    /// Probe (not run by default): numerical rank of the lattice powers
+    /// M_a^(2^k) — the doubling Gramians' squarings become low-rank once the
+    /// wake has convected (M^128: rank ≈ 150 at 1e-15), the basis of a
+    /// cheaper Gramian tail (docs/performance.md).
+    #[test]
+    #[ignore]
+    fn lattice_power_rank_probe() {
+        let case = Case::duke();
+        let comps = crate::pipeline::component_modes(&case).unwrap();
+        let basis = aero_basis(&case, &comps, Solver::Full).unwrap();
+        let mut A = basis.pre.Ma.clone();
+        for k in 0..10 {
+            let s = A.singular_values().unwrap();
+            let s0 = s[0];
+            let r = |t: f64| s.iter().filter(|&&v| v > t * s0).count();
+            eprintln!(
+                "M^{}: |A| {s0:.2e} rank(1e-8) {} rank(1e-12) {} rank(1e-15) {}",
+                1usize << k,
+                r(1e-8),
+                r(1e-12),
+                r(1e-15)
+            );
+            A = &A * &A;
+        }
+    }
 }
