@@ -21,7 +21,7 @@ use faer::{Conj, Mat, Par, c64};
 
 use crate::error::{Error, Result};
 
-use super::state_space::Precomputed;
+use super::state_space::{Precomputed, modal_pair};
 
 /// The full-order lattice `(M_a, M_a B_in, F_g)` in Hessenberg coordinates.
 #[derive(Debug, Clone)]
@@ -132,15 +132,7 @@ pub fn hessenberg_solve(H: &Mat<f64>, z: c64, b: &[c64]) -> Result<Vec<c64>> {
 impl HessenbergAero {
     /// Reduce the full-order lattice of `pre` (O(n³), once per geometry).
     pub fn new(pre: &Precomputed) -> Result<Self> {
-        let n = pre.n_gamma();
-        let N = pre.n_modes();
-        let Bin = Mat::<f64>::from_fn(n, 2 * N, |i, j| {
-            if j < N {
-                pre.Pv[(i, j)]
-            } else {
-                pre.Ps[(i, j - N)]
-            }
-        });
+        let Bin = pre.input_map();
         let (H, Q) = hessenberg_form(&pre.Ma);
         let Bh = Q.transpose() * (&pre.Ma * &Bin);
         let Ch = &pre.Fg * &Q;
@@ -168,12 +160,7 @@ impl HessenbergAero {
                 format!("a basis of {} rows for a lattice of {N} modes", T.nrows()),
             ));
         }
-        let R = T.ncols();
-        let TT = Mat::<f64>::from_fn(2 * N, 2 * R, |i, j| {
-            let (bi, ii) = if i < N { (0, i) } else { (1, i - N) };
-            let (bj, jj) = if j < R { (0, j) } else { (1, j - R) };
-            if bi == bj { T[(ii, jj)] } else { 0.0 }
-        });
+        let TT = modal_pair(T);
         Ok(HessenbergAero {
             H: Arc::clone(&self.H),
             Bh: &self.Bh * &TT,

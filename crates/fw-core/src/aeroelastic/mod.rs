@@ -48,6 +48,11 @@ pub enum Solver {
     Full,
 }
 
+/// A real matrix as a complex one.
+pub(crate) fn to_complex(m: &Mat<f64>) -> Mat<c64> {
+    Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0))
+}
+
 /// Default relative H∞ error bound of the reduced lattice (see [`reduced`]).
 pub const ROM_TOLERANCE: f64 = 1e-4;
 

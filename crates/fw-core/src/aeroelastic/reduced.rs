@@ -35,8 +35,9 @@ use faer::{Mat, Side, c64};
 
 use crate::error::{Error, Result};
 
-use super::discretize::{Scheme, mode_step};
-use super::state_space::{Precomputed, Structure};
+use super::discretize::Scheme;
+use super::state_space::{Precomputed, StructuralBlocks, Structure, modal_pair};
+use super::to_complex;
 
 /// The reduced aerodynamic model (speed independent).
 #[derive(Debug, Clone)]
@@ -111,14 +112,12 @@ fn pole_residue(
     let s = evd.S().column_vector();
     let poles: Vec<c64> = (0..r).map(|k| s[k]).collect();
     let lu = V.partial_piv_lu();
-    let Brc = Mat::<c64>::from_fn(Br.nrows(), Br.ncols(), |i, j| c64::new(Br[(i, j)], 0.0));
-    let mut Bp = Brc;
+    let Brc = to_complex(Br);
+    let mut Bp = Brc.clone();
     lu.solve_in_place(Bp.as_mut());
-    let Crc = Mat::<c64>::from_fn(Cr.nrows(), Cr.ncols(), |i, j| c64::new(Cr[(i, j)], 0.0));
-    let Cp = &Crc * &V;
+    let Cp = to_complex(Cr) * &V;
     // Accuracy of the decomposition: V diag(p) V⁻¹ B_r must give back M_r B_r.
-    let Mrc = Mat::<c64>::from_fn(r, r, |i, j| c64::new(Mr[(i, j)], 0.0));
-    let MB = &Mrc * &Mat::<c64>::from_fn(Br.nrows(), Br.ncols(), |i, j| c64::new(Br[(i, j)], 0.0));
+    let MB = to_complex(Mr) * &Brc;
     let VPB = &V * &Mat::<c64>::from_fn(r, Bp.ncols(), |i, j| Bp[(i, j)] * poles[i]);
     let err = (&MB - &VPB).norm_l2();
     let scale = MB.norm_l2().max(f64::MIN_POSITIVE);
@@ -138,19 +137,25 @@ fn pole_residue(
 /// (the resolution of the old dense Gramian factor), from the eigen-
 /// decomposition of the small Gram matrix `KᵀK`.
 fn compress(K: &Mat<f64>) -> Result<Mat<f64>> {
-    let G = K.transpose() * K;
-    let m = G.nrows();
-    let sym = Mat::<f64>::from_fn(m, m, |i, j| 0.5 * (G[(i, j)] + G[(j, i)]));
+    let (_, U) = dominant_eigenvectors(&(K.transpose() * K), "Gramian factor compression")?;
+    Ok(K * U)
+}
+
+/// Eigenpairs of the symmetrised `X` with eigenvalue above 1e-14 of the
+/// largest (the rest is rounding of a PSD matrix).
+fn dominant_eigenvectors(X: &Mat<f64>, what: &str) -> Result<(Vec<f64>, Mat<f64>)> {
+    let n = X.nrows();
+    let sym = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (X[(i, j)] + X[(j, i)]));
     let evd = sym
         .self_adjoint_eigen(Side::Lower)
         .map_err(|e| Error::Numerical {
-            what: format!("Gramian factor compression: {e:?}"),
+            what: format!("{what}: {e:?}"),
         })?;
     let s = evd.S().column_vector();
-    let smax = (0..m).map(|k| s[k]).fold(0.0, f64::max);
-    let keep: Vec<usize> = (0..m).filter(|&k| s[k] > 1e-14 * smax).collect();
-    let U = Mat::<f64>::from_fn(m, keep.len(), |i, j| evd.U()[(i, keep[j])]);
-    Ok(K * U)
+    let smax = (0..n).map(|k| s[k]).fold(0.0, f64::max);
+    let keep: Vec<usize> = (0..n).filter(|&k| s[k] > 1e-14 * smax).collect();
+    let U = Mat::<f64>::from_fn(n, keep.len(), |i, j| evd.U()[(i, keep[j])]);
+    Ok((keep.iter().map(|&k| s[k]).collect(), U))
 }
 
 /// Both Gramians of `(A, B, C)` by doubling with shared squarings
@@ -244,19 +249,9 @@ fn gramians(A: &Mat<f64>, B: &Mat<f64>, C: &Mat<f64>) -> Result<(Mat<f64>, Mat<f
 /// A square-root factor L with X ≈ L Lᵀ of a symmetric PSD matrix (negative
 /// rounding eigenvalues dropped).
 fn psd_factor(X: &Mat<f64>) -> Result<Mat<f64>> {
-    let n = X.nrows();
-    let sym = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (X[(i, j)] + X[(j, i)]));
-    let evd = sym
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|e| Error::Numerical {
-            what: format!("Gramian eigen-decomposition: {e:?}"),
-        })?;
-    let s = evd.S().column_vector();
-    let u = evd.U();
-    let smax = (0..n).map(|k| s[k]).fold(0.0, f64::max);
-    let keep: Vec<usize> = (0..n).filter(|&k| s[k] > 1e-14 * smax).collect();
-    Ok(Mat::from_fn(n, keep.len(), |i, j| {
-        u[(i, keep[j])] * s[keep[j]].sqrt()
+    let (s, U) = dominant_eigenvectors(X, "Gramian eigen-decomposition")?;
+    Ok(Mat::from_fn(U.nrows(), U.ncols(), |i, j| {
+        U[(i, j)] * s[j].sqrt()
     }))
 }
 
@@ -266,14 +261,7 @@ impl ReducedAero {
     /// with `2 Σ_{i>r} σ_i ≤ tolerance · σ₁` (at most `max_order`).
     pub fn new(pre: &Precomputed, tolerance: f64, max_order: usize) -> Result<Self> {
         let n = pre.n_gamma();
-        let R = pre.n_modes();
-        let Bin = Mat::<f64>::from_fn(n, 2 * R, |i, j| {
-            if j < R {
-                pre.Pv[(i, j)]
-            } else {
-                pre.Ps[(i, j - R)]
-            }
-        });
+        let Bin = pre.input_map();
         let MB = &pre.Ma * &Bin;
         let (P, Lo) = gramians(&pre.Ma, &MB, &pre.Fg)?;
         let Lc = psd_factor(&P)?;
@@ -348,18 +336,10 @@ impl ReducedAero {
                 ),
             ));
         }
-        let R = T.ncols();
-        let TT = Mat::<f64>::from_fn(2 * N, 2 * R, |i, j| {
-            let (bi, ii) = if i < N { (0, i) } else { (1, i - N) };
-            let (bj, jj) = if j < R { (0, j) } else { (1, j - R) };
-            if bi == bj { T[(ii, jj)] } else { 0.0 }
-        });
+        let TT = modal_pair(T);
         let Tt = T.transpose();
-        let cplx = |m: &Mat<f64>| {
-            Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0))
-        };
-        let Cp = cplx(&Tt.to_owned()) * &self.Cp;
-        let Bp = &self.Bp * cplx(&TT);
+        let Cp = to_complex(&Tt.to_owned()) * &self.Cp;
+        let Bp = &self.Bp * to_complex(&TT);
         Ok(ReducedAero {
             panel_length: self.panel_length,
             Mr: self.Mr.clone(),
@@ -399,35 +379,20 @@ impl ReducedAero {
             ));
         }
         let dt = self.panel_length / speed;
-        let steps: Vec<_> = structure
-            .omega
-            .iter()
-            .map(|&w| mode_step(w, structure.damping_ratio, dt, scheme))
-            .collect();
-        let q = density * speed;
+        let blocks = StructuralBlocks::new(structure, dt, density * speed, scheme);
         let su: Vec<f64> = (0..2 * R)
             .map(|j| if j < R { 1.0 } else { speed })
             .collect();
-        // Row i of ρU G (2R × R) has one entry, q γ_k(m) in column m.
-        let gq = |i: usize| -> (usize, f64) {
-            let (m, k) = if i < R { (i, 0) } else { (i - R, 1) };
-            (m, q * steps[m].gamma[k])
-        };
         let H = Mat::<f64>::from_fn(2 * R, 2 * R, |i, j| {
-            let (m, g) = gq(i);
+            let (m, g) = blocks.gq[i];
             f64::from(u8::from(i == j)) - g * self.D1[(m, j)] * su[j]
         });
         let Rhs = Mat::<f64>::from_fn(2 * R, 3 * R, |i, j| {
-            let (m, g) = gq(i);
+            let (m, g) = blocks.gq[i];
             if j < 2 * R {
-                let (mi, ki) = if i < R { (i, 0) } else { (i - R, 1) };
-                let (mj, kj) = if j < R { (j, 0) } else { (j - R, 1) };
-                let phi = if mi == mj { steps[mi].phi[ki][kj] } else { 0.0 };
-                phi + g * self.D0[(m, j)] * su[j]
-            } else if m == j - 2 * R {
-                g
+                blocks.phi[(i, j)] + g * self.D0[(m, j)] * su[j]
             } else {
-                0.0
+                blocks.g(i, j - 2 * R)
             }
         });
         let lu = H.partial_piv_lu();

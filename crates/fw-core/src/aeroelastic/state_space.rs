@@ -52,6 +52,55 @@ pub struct AeroOperator {
     pub F_prev: Mat<f64>,
 }
 
+/// The structural half of Eq. (19) for all R modes over one step, in the
+/// state `x = (ν̇, ν)` (2R): `x⁺ = Φ x + ρU G f`.
+pub(super) struct StructuralBlocks {
+    /// Φ (2R × 2R): mode m's 2 × 2 block on rows/columns (m, R + m).
+    pub phi: Mat<f64>,
+    /// ρU G (2R × R) by rows: row i has the single entry `(column m, value)`.
+    pub gq: Vec<(usize, f64)>,
+}
+
+impl StructuralBlocks {
+    /// Φ and ρU G of `structure` over the step `dt` [s], `q = ρU` [kg/m²s].
+    pub fn new(structure: &Structure, dt: f64, q: f64, scheme: Scheme) -> Self {
+        let R = structure.omega.len();
+        let steps: Vec<ModeStep> = structure
+            .omega
+            .iter()
+            .map(|&w| mode_step(w, structure.damping_ratio, dt, scheme))
+            .collect();
+        let split = |i: usize| if i < R { (i, 0) } else { (i - R, 1) };
+        let phi = Mat::<f64>::from_fn(2 * R, 2 * R, |i, j| {
+            let ((mi, ki), (mj, kj)) = (split(i), split(j));
+            if mi == mj { steps[mi].phi[ki][kj] } else { 0.0 }
+        });
+        let gq = (0..2 * R)
+            .map(|i| {
+                let (m, k) = split(i);
+                (m, q * steps[m].gamma[k])
+            })
+            .collect();
+        StructuralBlocks { phi, gq }
+    }
+
+    /// The entry (row, col) of ρU G.
+    pub fn g(&self, row: usize, col: usize) -> f64 {
+        let (m, v) = self.gq[row];
+        if m == col { v } else { 0.0 }
+    }
+}
+
+/// `diag(T, T)` (2N × 2R): a modal basis acting on `(ν̇, Uν)` pairs.
+pub(super) fn modal_pair(T: &Mat<f64>) -> Mat<f64> {
+    let (N, R) = (T.nrows(), T.ncols());
+    Mat::<f64>::from_fn(2 * N, 2 * R, |i, j| {
+        let (bi, ii) = if i < N { (0, i) } else { (1, i - N) };
+        let (bj, jj) = if j < R { (0, j) } else { (1, j - R) };
+        if bi == bj { T[(ii, jj)] } else { 0.0 }
+    })
+}
+
 /// The structural modal model of Eq. (10) (unit modal masses).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Structure {
@@ -210,14 +259,16 @@ impl Precomputed {
         self.panel_length / speed
     }
 
-    /// Φ and G of the structural step at airspeed `speed` [m/s].
-    fn structural_steps(&self, structure: &Structure, speed: f64, scheme: Scheme) -> Vec<ModeStep> {
-        let dt = self.dt(speed);
-        structure
-            .omega
-            .iter()
-            .map(|&w| mode_step(w, structure.damping_ratio, dt, scheme))
-            .collect()
+    /// `B_in = [P_v, P_s]` (n × 2R): the lattice response to `(ν̇, Uν)`.
+    pub fn input_map(&self) -> Mat<f64> {
+        let (n, R) = (self.n_gamma(), self.n_modes());
+        Mat::<f64>::from_fn(n, 2 * R, |i, j| {
+            if j < R {
+                self.Pv[(i, j)]
+            } else {
+                self.Ps[(i, j - R)]
+            }
+        })
     }
 
     /// The one-step transition matrix S (n + 2R square) with `y⁺ = S y`,
@@ -241,8 +292,7 @@ impl Precomputed {
                 ),
             ));
         }
-        let steps = self.structural_steps(structure, speed, scheme);
-        let q = density * speed;
+        let blocks = StructuralBlocks::new(structure, self.dt(speed), density * speed, scheme);
         // P = [P_v, U P_s] (n × 2R); F₊P = [FP_v, U FP_s] (R × 2R).
         let P = Mat::<f64>::from_fn(n, 2 * R, |i, j| {
             if j < R {
@@ -259,15 +309,8 @@ impl Precomputed {
             }
         });
         // G (2R × R): row m (ν̇_m) = γ₀, row R + m (ν_m) = γ₁ of mode m.
-        let G = |row: usize, col: usize| -> f64 {
-            let (m, k) = if row < R { (row, 0) } else { (row - R, 1) };
-            if m == col { q * steps[m].gamma[k] } else { 0.0 }
-        };
-        let Phi = Mat::<f64>::from_fn(2 * R, 2 * R, |i, j| {
-            let (mi, ki) = if i < R { (i, 0) } else { (i - R, 1) };
-            let (mj, kj) = if j < R { (j, 0) } else { (j - R, 1) };
-            if mi == mj { steps[mi].phi[ki][kj] } else { 0.0 }
-        });
+        let G = |row: usize, col: usize| blocks.g(row, col);
+        let Phi = &blocks.phi;
         // H = I − (ρU G) F₊P.
         let H = Mat::<f64>::from_fn(2 * R, 2 * R, |i, j| {
             let (m, _) = if i < R { (i, 0) } else { (i - R, 1) };
@@ -328,8 +371,7 @@ impl Precomputed {
                 "structure and aero operator sizes differ",
             ));
         }
-        let steps = self.structural_steps(structure, speed, scheme);
-        let q = density * speed;
+        let blocks = StructuralBlocks::new(structure, self.dt(speed), density * speed, scheme);
         let N = n + 2 * R;
         let mut lhs = Mat::<f64>::zeros(N, N);
         let mut rhs = Mat::<f64>::zeros(N, N);
@@ -346,14 +388,14 @@ impl Precomputed {
             }
             for k in 0..2 {
                 let row = n + k * R + m;
-                let g = q * steps[m].gamma[k];
+                let g = blocks.gq[k * R + m].1;
                 for j in 0..n {
                     lhs[(row, j)] = -g * op.F_next[(m, j)];
                     rhs[(row, j)] = -g * op.F_prev[(m, j)];
                 }
                 lhs[(row, row)] = 1.0;
                 for kk in 0..2 {
-                    rhs[(row, n + kk * R + m)] = -steps[m].phi[k][kk];
+                    rhs[(row, n + kk * R + m)] = -blocks.phi[(k * R + m, kk * R + m)];
                 }
             }
         }

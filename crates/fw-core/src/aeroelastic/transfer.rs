@@ -39,6 +39,7 @@ use crate::error::{Error, Result};
 
 use super::hessenberg::HessenbergAero;
 use super::reduced::{Coupling, ReducedAero};
+use super::to_complex;
 
 /// Newton iterations allowed for one root.
 const MAX_ITERATIONS: usize = 30;
@@ -67,17 +68,13 @@ pub struct Condensed<'a> {
     Xc: Mat<c64>,
 }
 
-fn complex(m: &Mat<f64>) -> Mat<c64> {
-    Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0))
-}
-
 impl<'a> Condensed<'a> {
     /// Wrap the structural blocks of one speed.
     pub fn new(rom: &'a ReducedAero, coupling: Coupling) -> Self {
         Condensed {
             rom,
-            Kc: complex(&coupling.K),
-            Xc: complex(&coupling.Xx),
+            Kc: to_complex(&coupling.K),
+            Xc: to_complex(&coupling.Xx),
             coupling,
         }
     }
