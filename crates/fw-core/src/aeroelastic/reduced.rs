@@ -17,7 +17,9 @@
 //! terms stay exact. The H∞ error of the aerodynamic transfer function is
 //! bounded by `2 Σ_{i>r} σ_i`, and r is chosen so that this bound is below
 //! `tolerance · σ_1`. Gramians by the doubling (squared Smith) iteration,
-//! the observability one as a low-rank factor.
+//! the observability one as a low-rank factor; once the squared powers of
+//! the lattice map are numerically low-rank (the wake has convected), the
+//! rest of the doubling runs in their range (q × q algebra).
 //!
 //! Coupled with the structure (`x⁺ = Φx + ρU G y`, `u = S_U x`,
 //! `S_U = diag(I, U I)`):
@@ -158,6 +160,104 @@ fn dominant_eigenvectors(X: &Mat<f64>, what: &str) -> Result<(Vec<f64>, Mat<f64>
     Ok((keep.iter().map(|&k| s[k]).collect(), U))
 }
 
+/// Iteration of the doubling from which its tail is tried in a low-rank
+/// basis: A_7 = M^128 (the duke lattice's M^128 has rank ≈ 150 at 1e-15,
+/// `lattice_power_rank_probe`).
+const TAIL_FROM: usize = 7;
+
+/// The rest of the doubling of [`gramians`] from `A_k` (P_k, the factor L_k)
+/// in a fixed basis of range(A_k): `A_k ≈ Q_b E` (a deterministic
+/// randomized range finder, accepted only if `‖A_k − Q_b E‖ ≤ 1e-11 ‖A_k‖`,
+/// above the ≈ 1e-12 rounding floor of the squared powers themselves);
+/// every later `A_j = Q_b E_j` stays in that range, so with
+/// `E_j = G_j E`, `P_j = P_k + Q_b W_j Q_bᵀ`, `Q_j = L Lᵀ + Eᵀ Y_j E` the
+/// remaining squarings and updates are q × q algebra:
+///
+/// ```text
+///   W ← W + G Z Gᵀ + (G E Q_b) W (G E Q_b)ᵀ,   Z = E P_k Eᵀ,
+///   Y ← Y + Gᵀ (Q_bᵀ L Lᵀ Q_b + (E Q_b)ᵀ Y (E Q_b)) G,   G ← (G E Q_b) G.
+/// ```
+/// `None` where range(A_k) is not numerically low-rank.
+fn low_rank_tail(A: &Mat<f64>, P: &Mat<f64>, L: &Mat<f64>) -> Result<Option<(Mat<f64>, Mat<f64>)>> {
+    let n = A.nrows();
+    let p = 256usize;
+    if 2 * p >= n {
+        return Ok(None);
+    }
+    let h = |i: usize, j: usize| {
+        let x = ((i * 7919 + j * 104_729) as u64 ^ 0x5851_F42D).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        ((x >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+    };
+    let Omega = Mat::<f64>::from_fn(n, p, h);
+    let Yr = A * &Omega;
+    let svd = Yr.thin_svd().map_err(|e| Error::Numerical {
+        what: format!("range of the lattice power: {e:?}"),
+    })?;
+    let sv = svd.S().column_vector();
+    let smax = sv[0];
+    let keep: Vec<usize> = (0..p).filter(|&k| sv[k] > 1e-15 * smax).collect();
+    if keep.len() + 16 > p {
+        return Ok(None);
+    }
+    let Qb = Mat::<f64>::from_fn(n, keep.len(), |i, j| svd.U()[(i, keep[j])]);
+    let E = Qb.transpose() * A;
+    let resid = (A - &Qb * &E).norm_l2();
+    if resid > 1e-11 * A.norm_l2() {
+        return Ok(None);
+    }
+    let q = Qb.ncols();
+    let EQ = &E * &Qb;
+    let Z = &E * P * E.transpose();
+    let QL = Qb.transpose() * L;
+    let QLQL = &QL * QL.transpose();
+    let e2 = E.squared_norm_l2();
+    let (pn, ln) = (P.norm_l2(), L.squared_norm_l2());
+    let mut G = Mat::<f64>::identity(q, q);
+    let mut GEQ = EQ.clone();
+    let mut W = Mat::<f64>::zeros(q, q);
+    let mut Y = Mat::<f64>::zeros(q, q);
+    let (mut p_done, mut q_done) = (false, false);
+    for _ in 0..60 {
+        if !p_done {
+            let inc = &G * &Z * G.transpose() + &GEQ * &W * GEQ.transpose();
+            let ni = inc.norm_l2();
+            if !ni.is_finite() {
+                return Ok(None);
+            }
+            W += &inc;
+            p_done = ni <= 1e-15 * (pn + W.norm_l2());
+        }
+        if !q_done {
+            let inc = G.transpose() * (&QLQL + EQ.transpose() * &Y * &EQ) * &G;
+            let ni = inc.norm_l2();
+            if !ni.is_finite() {
+                return Ok(None);
+            }
+            Y += &inc;
+            q_done = ni * e2 <= 1e-15 * ln;
+        }
+        if p_done && q_done {
+            let tail = &Qb * &W * Qb.transpose();
+            let Pf =
+                Mat::<f64>::from_fn(n, n, |i, j| P[(i, j)] + 0.5 * (tail[(i, j)] + tail[(j, i)]));
+            let (s, U) = dominant_eigenvectors(&Y, "Gramian tail factor")?;
+            let F = Mat::<f64>::from_fn(q, s.len(), |i, j| U[(i, j)] * s[j].sqrt());
+            let ET = E.transpose() * F;
+            let K = Mat::<f64>::from_fn(n, L.ncols() + ET.ncols(), |i, j| {
+                if j < L.ncols() {
+                    L[(i, j)]
+                } else {
+                    ET[(i, j - L.ncols())]
+                }
+            });
+            return Ok(Some((Pf, compress(&K)?)));
+        }
+        G = &GEQ * &G;
+        GEQ = &G * &EQ;
+    }
+    Ok(None)
+}
+
 /// Both Gramians of `(A, B, C)` by doubling with shared squarings
 /// `A_{k+1} = A_k²`:
 ///
@@ -175,7 +275,13 @@ fn gramians(A: &Mat<f64>, B: &Mat<f64>, C: &Mat<f64>) -> Result<(Mat<f64>, Mat<f
     let mut P = B * B.transpose();
     let mut L = compress(&C.transpose().to_owned())?;
     let (mut p_done, mut q_done) = (false, false);
-    for _ in 0..60 {
+    for it in 0..60 {
+        if it == TAIL_FROM
+            && !(p_done && q_done)
+            && let Some(done) = low_rank_tail(&Ak, &P, &L)?
+        {
+            return Ok(done);
+        }
         let square = || &Ak * &Ak;
         let p_step = || -> Option<Mat<f64>> {
             if p_done {
@@ -447,5 +553,56 @@ impl ReducedAero {
             }
         }
         Ok(S)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Probe (not run by default): the doubling with its low-rank tail
+    /// against the all-dense doubling on the duke lattice.
+    #[test]
+    #[ignore]
+    fn duke_low_rank_tail_matches_dense_doubling_probe() {
+        let case = crate::case::Case::duke();
+        let comps = crate::pipeline::component_modes(&case).unwrap();
+        let basis =
+            crate::pipeline::aero_basis(&case, &comps, crate::aeroelastic::Solver::Full).unwrap();
+        let pre = &basis.pre;
+        let MB = &pre.Ma * &pre.input_map();
+        let t = std::time::Instant::now();
+        let (P, L) = gramians(&pre.Ma, &MB, &pre.Fg).unwrap();
+        eprintln!("with tail {:?}", t.elapsed());
+        let t = std::time::Instant::now();
+        let (P0, L0) = dense_gramians_for_test(&pre.Ma, &MB, &pre.Fg);
+        eprintln!("dense {:?}", t.elapsed());
+        let (Q, Q0) = (&L * L.transpose(), &L0 * L0.transpose());
+        eprintln!(
+            "P rel diff {:.2e}, Q rel diff {:.2e}",
+            (&P - &P0).norm_l2() / P0.norm_l2(),
+            (&Q - &Q0).norm_l2() / Q0.norm_l2()
+        );
+    }
+
+    /// The plain Stein doubling for both Gramians (reference).
+    fn dense_gramians_for_test(A: &Mat<f64>, B: &Mat<f64>, C: &Mat<f64>) -> (Mat<f64>, Mat<f64>) {
+        let stein = |A: &Mat<f64>, B: &Mat<f64>| {
+            let mut Ak = A.clone();
+            let mut X = B * B.transpose();
+            for _ in 0..60 {
+                let inc = &Ak * &X * Ak.transpose();
+                let (ni, nx) = (inc.norm_l2(), X.norm_l2());
+                X += &inc;
+                if ni <= 1e-15 * nx {
+                    break;
+                }
+                Ak = &Ak * &Ak;
+            }
+            X
+        };
+        let P = stein(A, B);
+        let Q = stein(&A.transpose().to_owned(), &C.transpose().to_owned());
+        (P, psd_factor(&Q).unwrap())
     }
 }

@@ -206,7 +206,13 @@ pub(super) fn assign(targets: &[c64], roots: &Roots) -> Result<Vec<usize>> {
 }
 
 /// Whether the assignment to `predictions` is clear-cut at `roots`.
-fn clear_cut(pred: &[c64], scale: &[f64], roots: &Roots, pick: &[usize], p: &TrackParams) -> bool {
+pub(super) fn clear_cut(
+    pred: &[c64],
+    scale: &[f64],
+    roots: &Roots,
+    pick: &[usize],
+    p: &TrackParams,
+) -> bool {
     for (b, (&t, &k)) in pred.iter().zip(pick).enumerate() {
         let d1 = (roots.lambda[k] - t).norm();
         if d1 > p.max_jump * scale[b] {
