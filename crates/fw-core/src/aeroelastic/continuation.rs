@@ -29,8 +29,8 @@ use faer::c64;
 use crate::error::{Error, Result};
 
 use super::sweep::{
-    self, RootSource, Roots, SweepResult, TrackParams, assign, check_speeds, clear_cut,
-    divergence_point, flutter_points, nearest, verify_divergence, verify_flutter,
+    self, RootSource, Roots, SweepResult, TrackParams, assign, check_speeds, divergence_point,
+    flutter_points, nearest, verify_divergence, verify_flutter,
 };
 use super::transfer::{BranchRoot, mac};
 
@@ -38,10 +38,6 @@ use super::transfer::{BranchRoot, mac};
 type Solve<'a> = dyn Fn(&[c64]) -> Result<Vec<Option<BranchRoot>>> + 'a;
 /// The same at a given continuation parameter (speed or air fraction).
 type SolveAt<'a> = dyn Fn(f64, &[c64]) -> Result<Vec<Option<BranchRoot>>> + 'a;
-
-/// Halving depth from which a step the Newton tests reject is put to the
-/// dense sweep's test (all roots of the reduced map) before halving again.
-const ARBITER_DEPTH: usize = 2;
 
 /// Smallest MAC between a branch's null vectors at two consecutive
 /// continuation points for the step to count as continuous.
@@ -163,17 +159,7 @@ fn step(
     let sol = solve(t1, &pred)?;
     let near = |b: usize, found: c64, radius: f64| partner(t1, pred[b], found, radius);
     let back = |g: &[c64]| solve(t0, g);
-    let mut verdict = accept(&pred, &scale, old, &sol, p, &near, &back)?;
-    if verdict.is_none() && depth >= ARBITER_DEPTH && depth < p.max_bisections {
-        // Persistent doubt: the dense sweep's own test on all roots of the
-        // reduced map decides this step (it would not halve further here).
-        let roots = dense(t1)?;
-        let pick = assign(&pred, &roots)?;
-        if clear_cut(&pred, &scale, &roots, &pick, p) {
-            verdict = Some(with_vectors(solve, t1, &roots, &pick, old)?);
-        }
-    }
-    let new = match verdict {
+    let new = match accept(&pred, &scale, old, &sol, p, &near, &back)? {
         Some(s) => s,
         None if depth < p.max_bisections => {
             let tm = 0.5 * (t0 + t1);
