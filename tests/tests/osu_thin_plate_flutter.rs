@@ -138,6 +138,19 @@ fn grid(start: f64, stop: f64, step: f64) -> Vec<f64> {
     (0..=n).map(|i| start + step * i as f64).collect()
 }
 
+/// The sweep of the plate case with `chordwise` panels over `lo..=hi` m/s
+/// by 1 m/s.
+fn sweep(chordwise: usize, lo: f64, hi: f64, solver: Solver) -> fw_core::aeroelastic::SweepResult {
+    pipeline::sweep(
+        &plate(chordwise, 18, 6),
+        &grid(lo, hi, 1.0),
+        solver,
+        Scheme::Exact,
+        &|_| {},
+    )
+    .expect("plate sweep")
+}
+
 fn rel(x: f64, reference: f64) -> f64 {
     (x - reference) / reference
 }
@@ -145,14 +158,7 @@ fn rel(x: f64, reference: f64) -> f64 {
 #[test]
 fn osu_thin_plate_flutter_matches_nastran() {
     // Fine lattice: the asserted result.
-    let fine = pipeline::sweep(
-        &plate(16, 18, 6),
-        &grid(14.0, 19.0, 1.0),
-        Solver::Fast,
-        Scheme::Exact,
-        &|_| {},
-    )
-    .expect("fine sweep");
+    let fine = sweep(16, 14.0, 19.0, Solver::Fast);
     let crit = fine.critical.clone().expect("an instability in 14-19 m/s");
     eprintln!(
         "c/16: critical {} at U = {:.3} m/s ({:+.2} %), f = {:.3} Hz ({:+.2} %)",
@@ -181,14 +187,7 @@ fn osu_thin_plate_flutter_matches_nastran() {
     );
 
     // Coarse lattice, extended past divergence: convergence trend and U_D.
-    let coarse = pipeline::sweep(
-        &plate(10, 18, 6),
-        &grid(14.0, 23.0, 1.0),
-        Solver::Fast,
-        Scheme::Exact,
-        &|_| {},
-    )
-    .expect("coarse sweep");
+    let coarse = sweep(10, 14.0, 23.0, Solver::Fast);
     let c = coarse
         .flutter
         .iter()
@@ -222,14 +221,7 @@ fn osu_thin_plate_flutter_matches_nastran() {
     // The fast path's divergence (sign of det T(1), bisection, checked on the
     // full Hessenberg lattice) against the dense full-order sweep (issue 7:
     // equal to 0.01 m/s, with an error estimate that covers the difference).
-    let coarse_full = pipeline::sweep(
-        &plate(10, 18, 6),
-        &grid(14.0, 23.0, 1.0),
-        Solver::Full,
-        Scheme::Exact,
-        &|_| {},
-    )
-    .expect("coarse full-order sweep");
+    let coarse_full = sweep(10, 14.0, 23.0, Solver::Full);
     let dfull = coarse_full.divergence.expect("full-order divergence");
     let d = (div.speed - dfull.speed).abs();
     eprintln!(
