@@ -25,6 +25,7 @@ use faer::{Mat, c64};
 use crate::error::{Error, Result};
 
 pub mod continuation;
+pub mod delay_line;
 pub mod discretize;
 pub mod hessenberg;
 pub mod reduced;

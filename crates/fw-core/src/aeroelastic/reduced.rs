@@ -17,9 +17,13 @@
 //! terms stay exact. The H∞ error of the aerodynamic transfer function is
 //! bounded by `2 Σ_{i>r} σ_i`, and r is chosen so that this bound is below
 //! `tolerance · σ_1`. Gramians by the doubling (squared Smith) iteration,
-//! the observability one as a low-rank factor; once the squared powers of
-//! the lattice map are numerically low-rank (the wake has convected), the
-//! rest of the doubling runs in their range (q × q algebra).
+//! the observability one as a low-rank factor, the powers of the lattice
+//! map with the wake's delay-line rows kept sparse
+//! ([`super::delay_line`]); once the squared powers are numerically
+//! low-rank (the wake has convected), the rest of the doubling runs in
+//! their range (q × q algebra). The square-root balancing factors the
+//! controllability Gramian only inside the range of the observability
+//! factor (see [`ReducedAero::new`]).
 //!
 //! Coupled with the structure (`x⁺ = Φx + ρU G y`, `u = S_U x`,
 //! `S_U = diag(I, U I)`):
@@ -37,6 +41,7 @@ use faer::{Mat, Side, c64};
 
 use crate::error::{Error, Result};
 
+use super::delay_line::RowSparse;
 use super::discretize::Scheme;
 use super::state_space::{Precomputed, StructuralBlocks, Structure, modal_pair};
 use super::to_complex;
@@ -139,8 +144,32 @@ fn pole_residue(
 /// (the resolution of the old dense Gramian factor), from the eigen-
 /// decomposition of the small Gram matrix `KᵀK`.
 fn compress(K: &Mat<f64>) -> Result<Mat<f64>> {
-    let (_, U) = dominant_eigenvectors(&(K.transpose() * K), "Gramian factor compression")?;
+    let (_, U) = dominant_eigenvectors(&gram(K), "Gramian factor compression")?;
     Ok(K * U)
+}
+
+/// `Kᵀ K` (symmetric; one triangle multiplied out).
+fn gram(K: &Mat<f64>) -> Mat<f64> {
+    use faer::linalg::matmul::triangular::{BlockStructure, matmul};
+    let m = K.ncols();
+    let mut G = Mat::<f64>::zeros(m, m);
+    matmul(
+        G.as_mut(),
+        BlockStructure::TriangularLower,
+        faer::Accum::Replace,
+        K.transpose(),
+        BlockStructure::Rectangular,
+        K.as_ref(),
+        BlockStructure::Rectangular,
+        1.0,
+        faer::Par::Seq,
+    );
+    for j in 0..m {
+        for i in 0..j {
+            G[(i, j)] = G[(j, i)];
+        }
+    }
+    G
 }
 
 /// Eigenpairs of the symmetrised `X` with eigenvalue above 1e-14 of the
@@ -266,53 +295,27 @@ fn low_rank_tail(A: &Mat<f64>, P: &Mat<f64>, L: &Mat<f64>) -> Result<Option<(Mat
 /// - observability `Q = Aᵀ Q A + Cᵀ C` as a low-rank factor `Q = L Lᵀ`:
 ///   `L_{k+1} = compress([L_k, A_kᵀ L_k])`.
 ///
-/// The three products of an iteration run in parallel (rayon), each
-/// sequential inside, so the result does not depend on the thread count.
+/// The powers `A_k` are kept as [`RowSparse`] (the wake's delay-line rows
+/// stay copies for the first iterations, so the squarings and updates cost
+/// only the rows the wing has reached). The three products of an iteration
+/// run in parallel (rayon), each sequential inside, so the result does not
+/// depend on the thread count.
 fn gramians(A: &Mat<f64>, B: &Mat<f64>, C: &Mat<f64>) -> Result<(Mat<f64>, Mat<f64>)> {
-    use faer::linalg::matmul::triangular::{BlockStructure, matmul};
     let n = A.nrows();
-    let mut Ak = A.clone();
+    let mut Ak = RowSparse::from_dense(A);
     let mut P = B * B.transpose();
     let mut L = compress(&C.transpose().to_owned())?;
     let (mut p_done, mut q_done) = (false, false);
     for it in 0..60 {
         if it == TAIL_FROM
             && !(p_done && q_done)
-            && let Some(done) = low_rank_tail(&Ak, &P, &L)?
+            && let Some(done) = low_rank_tail(&Ak.to_dense(), &P, &L)?
         {
             return Ok(done);
         }
-        let square = || &Ak * &Ak;
-        let p_step = || -> Option<Mat<f64>> {
-            if p_done {
-                return None;
-            }
-            let Y = &Ak * &P;
-            let mut inc = Mat::<f64>::zeros(n, n);
-            matmul(
-                inc.as_mut(),
-                BlockStructure::TriangularLower,
-                faer::Accum::Replace,
-                Y.as_ref(),
-                BlockStructure::Rectangular,
-                Ak.transpose(),
-                BlockStructure::Rectangular,
-                1.0,
-                faer::Par::Seq,
-            );
-            for j in 0..n {
-                for i in 0..j {
-                    inc[(i, j)] = inc[(j, i)];
-                }
-            }
-            Some(inc)
-        };
-        let q_step = || -> Option<Mat<f64>> {
-            if q_done {
-                return None;
-            }
-            Some(Ak.transpose() * &L)
-        };
+        let square = || Ak.square();
+        let p_step = || (!p_done).then(|| Ak.congruence(&P));
+        let q_step = || (!q_done).then(|| Ak.transpose_mul(L.as_ref()));
         let (A2, (inc, W)) = rayon::join(square, || rayon::join(p_step, q_step));
         if let Some(inc) = inc {
             let (ni, nx) = (inc.norm_l2(), P.norm_l2());
@@ -370,8 +373,17 @@ impl ReducedAero {
         let Bin = pre.input_map();
         let MB = &pre.Ma * &Bin;
         let (P, Lo) = gramians(&pre.Ma, &MB, &pre.Fg)?;
-        let Lc = psd_factor(&P)?;
-        let M = Lo.transpose() * &Lc;
+        // Square-root method with the controllability factor taken inside
+        // range(L_o): with L_o = Q_o R_o and Q_oᵀ P Q_o = L_q L_qᵀ, the
+        // product R_oᵀ L_q has the singular values and left vectors of
+        // L_oᵀ L_c for any factor P = L_c L_cᵀ, at the accuracy of an
+        // eigen-factor of P (ε‖P‖), without factoring the n × n P.
+        let qr = Lo.qr();
+        let Qo = qr.compute_thin_Q();
+        let Ro = qr.thin_R().to_owned();
+        let PQo = &P * &Qo;
+        let Lq = psd_factor(&(Qo.transpose() * &PQo))?;
+        let M = Ro.transpose() * &Lq;
         let svd = M.thin_svd().map_err(|e| Error::Numerical {
             what: format!("balanced truncation SVD: {e:?}"),
         })?;
@@ -395,14 +407,13 @@ impl ReducedAero {
         }
         let r = r.max(1).min(max_order.max(1)).min(k);
         let tail: f64 = hankel[r..].iter().sum();
-        let U = svd.U();
-        let V = svd.V();
-        let Tr = Mat::<f64>::from_fn(n, r, |i, j| {
-            (0..Lc.ncols()).map(|l| Lc[(i, l)] * V[(l, j)]).sum::<f64>() / hankel[j].sqrt()
-        });
-        let Tl = Mat::<f64>::from_fn(n, r, |i, j| {
-            (0..Lo.ncols()).map(|l| Lo[(i, l)] * U[(l, j)]).sum::<f64>() / hankel[j].sqrt()
-        });
+        // T_l = L_o U Σ^{-1/2}; T_r = L_c V Σ^{-1/2} = P L_o U Σ^{-3/2}
+        // (V = L_cᵀ L_o U Σ⁻¹), so that T_lᵀ T_r = I.
+        let Ur = svd.U().subcols(0, r);
+        let Tl0 = &Lo * Ur;
+        let Tr0 = &PQo * (&Ro * Ur);
+        let Tl = Mat::<f64>::from_fn(n, r, |i, j| Tl0[(i, j)] / hankel[j].sqrt());
+        let Tr = Mat::<f64>::from_fn(n, r, |i, j| Tr0[(i, j)] / hankel[j].powf(1.5));
         let Mr = Tl.transpose() * &pre.Ma * &Tr;
         let Br = Tl.transpose() * &MB;
         let Cr = &pre.Fg * &Tr;

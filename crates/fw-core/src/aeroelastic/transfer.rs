@@ -17,8 +17,12 @@
 //! previous speed's root costs O(r R² + R³) per iteration instead of the
 //! O((r + 2R)³) dense eigenproblem.
 //!
-//! - Newton on `det T(e^{λΔt}) = 0` in λ [1/s] (Lancaster's trace form):
-//!   `δλ = −1 / (Δt z tr(T(z)⁻¹ T'(z)))`, quadratic for a simple root.
+//! - Newton on the characteristic polynomial `det(zI − S) = 0` in λ [1/s]
+//!   through T (Lancaster's trace form plus the pole terms):
+//!   `δλ = −1 / (Δt z (tr(T(z)⁻¹ T'(z)) + Σ_k 1/(z − p_k)))`, quadratic
+//!   for a simple root. The pole terms cancel the poles of det T, so a
+//!   root among the lattice's lag poles is approached as a root of a
+//!   polynomial rather than thrown off by a nearby pole.
 //! - Divergence: `sign det(I − S) = (−1)^(number of real z > 1)` (complex
 //!   pairs and real z < 1 contribute positive factors); the reduced lattice
 //!   is stable, so `det(I − M_r) > 0` and a real root has crossed z = 1
@@ -115,9 +119,10 @@ impl<'a> Condensed<'a> {
         self.newton_deflated(guess, &[], 10.0 * (guess.norm() + 1.0))
     }
 
-    /// Newton on `det T(λ) / Π_j (λ − λ_j)`: a root other than the known
-    /// roots `deflate` (each with its conjugate when complex), from `guess`,
-    /// given up once an iterate is farther than `radius` [1/s] from it.
+    /// Newton on `det(zI − S) / Π_j (λ − λ_j)` (see [`Self::log_derivative`]):
+    /// a root other than the known roots `deflate` (each with its conjugate
+    /// when complex), from `guess`, given up once an iterate is farther than
+    /// `radius` [1/s] from it.
     pub fn newton_deflated(
         &self,
         guess: c64,
@@ -128,12 +133,7 @@ impl<'a> Condensed<'a> {
         let mut lam = guess;
         let one = c64::new(1.0, 0.0);
         for it in 1..=MAX_ITERATIONS {
-            let z = (lam * dt).exp();
-            let (T, Td) = self.t_and_derivative(z);
-            let lu = T.partial_piv_lu();
-            let Y = lu.solve(&Td);
-            let tr: c64 = (0..Y.nrows()).map(|i| Y[(i, i)]).sum();
-            let mut dlog = tr * z * dt;
+            let (mut dlog, lu) = self.log_derivative(lam);
             for &l in deflate {
                 dlog -= one / (lam - l);
                 if l.im != 0.0 {
@@ -182,6 +182,24 @@ impl<'a> Condensed<'a> {
             }
         }
         Ok(None)
+    }
+
+    /// `d/dλ ln det(z I − S)` at `z = e^{λΔt}` (S the reduced coupled map),
+    /// `= Δt z (tr(T(z)⁻¹ T'(z)) + Σ_k 1/(z − p_k))`, with the LU factors of
+    /// T(z). The pole terms make it the log-derivative of the characteristic
+    /// polynomial of S (`det(zI − M_r) det T(z)`), which has no poles: near
+    /// an aerodynamic pole Newton then sees the coupled roots there instead
+    /// of being thrown off by the pole.
+    fn log_derivative(&self, lam: c64) -> (c64, faer::linalg::solvers::PartialPivLu<c64>) {
+        let dt = self.coupling.dt;
+        let one = c64::new(1.0, 0.0);
+        let z = (lam * dt).exp();
+        let (T, Td) = self.t_and_derivative(z);
+        let lu = T.partial_piv_lu();
+        let Y = lu.solve(&Td);
+        let tr: c64 = (0..Y.nrows()).map(|i| Y[(i, i)]).sum();
+        let poles: c64 = self.rom.poles.iter().map(|p| one / (z - p)).sum();
+        ((tr + poles) * z * dt, lu)
     }
 
     /// Null vectors and the error bound at a converged root.

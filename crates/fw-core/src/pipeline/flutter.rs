@@ -467,6 +467,27 @@ mod tests {
     /// M_a^(2^k) — the doubling Gramians' squarings become low-rank once the
     /// wake has convected (M^128: rank ≈ 150 at 1e-15), the basis of a
     /// cheaper Gramian tail (docs/performance.md).
+    /// Probe (not run by default): the fast sweep at θ_C = 85°, where the
+    /// first branch is a real root among the wake's real lag roots.
+    #[test]
+    #[ignore]
+    fn theta_c_85_probe() {
+        let case = crate::pipeline::case_with_value(&Case::duke(), "C.fold_angle", 85.0).unwrap();
+        let speeds: Vec<f64> = case.speeds();
+        let comps = crate::pipeline::component_modes(&case).unwrap();
+        let system = crate::pipeline::system_modes(&case, &comps).unwrap();
+        let basis = aero_basis(&case, &comps, Solver::Fast).unwrap();
+        let model = flutter_model(&case, &system, &basis).unwrap();
+        let t = std::time::Instant::now();
+        let fast = sweep_model(&model, 1.225, &speeds, Scheme::Exact, &|_| {}).unwrap();
+        eprintln!(
+            "fast {:?}: evals {} crit {:?}",
+            t.elapsed(),
+            fast.evaluations,
+            fast.critical
+        );
+    }
+
     #[test]
     #[ignore]
     fn lattice_power_rank_probe() {
