@@ -94,6 +94,7 @@ fn accept(
     p: &TrackParams,
     partner: &dyn Fn(usize, c64, f64) -> Result<Option<c64>>,
     back: &Solve<'_>,
+    along_speed: bool,
 ) -> Result<Option<State>> {
     let mut lam = Vec::with_capacity(pred.len());
     let mut vec = Vec::with_capacity(pred.len());
@@ -119,7 +120,18 @@ fn accept(
             }
         }
         if near_real(lam[b]) || near_real(old.lam[b]) {
-            let home = back(&[lam[b]])?.pop().flatten();
+            // Back from the new root: from itself, or — for a real root that
+            // stayed real in a speed step — by the same predictor reversed,
+            // `λ₁ − (prediction − λ₀)`: the lattice's real lag roots all move
+            // with U (λ = ln z / Δt, Δt = Δx/U), so a real branch among them
+            // passes its neighbours' old positions within one step.
+            let real = along_speed && lam[b].im == 0.0 && old.lam[b].im == 0.0;
+            let guess = if real {
+                lam[b] - (pred[b] - old.lam[b])
+            } else {
+                lam[b]
+            };
+            let home = back(&[guess])?.pop().flatten();
             if !home.is_some_and(|h| (h.lambda - old.lam[b]).norm() <= 1e-6 * scale[b]) {
                 return Ok(None);
             }
@@ -149,6 +161,7 @@ fn step(
     slope: &[c64],
     t1: f64,
     p: &TrackParams,
+    along_speed: bool,
     depth: usize,
     evals: &mut usize,
 ) -> Result<(State, Vec<c64>)> {
@@ -159,7 +172,7 @@ fn step(
     let sol = solve(t1, &pred)?;
     let near = |b: usize, found: c64, radius: f64| partner(t1, pred[b], found, radius);
     let back = |g: &[c64]| solve(t0, g);
-    let new = match accept(&pred, &scale, old, &sol, p, &near, &back)? {
+    let new = match accept(&pred, &scale, old, &sol, p, &near, &back, along_speed)? {
         Some(s) => s,
         None if depth < p.max_bisections => {
             let tm = 0.5 * (t0 + t1);
@@ -172,6 +185,7 @@ fn step(
                 slope,
                 tm,
                 p,
+                along_speed,
                 depth + 1,
                 evals,
             )?;
@@ -184,6 +198,7 @@ fn step(
                 &slm,
                 t1,
                 p,
+                along_speed,
                 depth + 1,
                 evals,
             );
@@ -300,6 +315,7 @@ pub fn sweep_continued(
             &slope,
             a1,
             params,
+            false,
             0,
             &mut evals,
         )?;
@@ -323,6 +339,7 @@ pub fn sweep_continued(
             &slope,
             speeds[k],
             params,
+            true,
             0,
             &mut evals,
         )?;
