@@ -8,10 +8,11 @@
 //!   full-order path and on the fast path, side by side (the full one takes
 //!   ≈ 1 min per iteration, so this group runs ≈ 10 min).
 //!
-//! The aerodynamic basis (lattice, A⁻¹B, balanced reduction, Hessenberg
-//! form) is per-geometry work that a sweep or a hinge-stiffness study
-//! reuses: it is built once outside the timed loops, and its cost is
-//! printed once (`basis: …`) so the end-to-end ratio can be quoted too.
+//! - `duke_basis`: the fast path's per-geometry work (lattice, A⁻¹B,
+//!   balanced reduction, Hessenberg form), which a sweep or a
+//!   hinge-stiffness study pays once and a fold-angle study once per angle.
+//!
+//! The sweep groups build that basis once outside the timed loops.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::c64;
@@ -71,6 +72,15 @@ fn bench(c: &mut Criterion) {
         .iter()
         .map(|b| c64::new(b.damping[k], 2.0 * std::f64::consts::PI * b.frequency_hz[k]))
         .collect();
+    let case = Case::duke();
+    let comps = pipeline::component_modes(&case).unwrap();
+    let mut g = c.benchmark_group("duke_basis");
+    g.sample_size(10);
+    g.bench_function("fast_basis", |b| {
+        b.iter(|| pipeline::aero_basis(&case, &comps, Solver::Fast).unwrap())
+    });
+    g.finish();
+
     let mut g = c.benchmark_group("duke_one_speed");
     g.sample_size(10);
     g.bench_function("full_order_roots", |b| b.iter(|| full.roots(20.0).unwrap()));

@@ -83,9 +83,12 @@ fn near_real(l: c64) -> bool {
 /// The accepted new state if the step passes the four tests of the module
 /// doc. A heavily damped root, which moves among the lattice's real lag
 /// roots, must in addition (5) lead back to its old root by Newton at the
-/// old point (`back`), and the fourth test also looks for its nearest other
-/// root by deflated Newton (`partner(b, found)`), so that a split on the
-/// real axis is resolved as the dense sweep resolves it.
+/// old point (`back`; in a speed step, `along_speed`, a real root that
+/// stayed real starts from the reversed prediction, since the lag roots
+/// around it move with U), and the fourth test also looks for its nearest
+/// other root by deflated Newton (`partner(b, found)`), so that a split on
+/// the real axis is resolved as the dense sweep resolves it.
+#[allow(clippy::too_many_arguments)]
 fn accept(
     pred: &[c64],
     scale: &[f64],

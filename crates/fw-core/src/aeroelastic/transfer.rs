@@ -85,6 +85,12 @@ impl<'a> Condensed<'a> {
 
     /// `T(z)` and `dT/dz` (both 2R × 2R).
     pub fn t_and_derivative(&self, z: c64) -> (Mat<c64>, Mat<c64>) {
+        let (T, Td, _) = self.t_parts(z);
+        (T, Td)
+    }
+
+    /// `T(z)`, `dT/dz` and the pole sum `Σ_k 1/(z − p_k)`.
+    fn t_parts(&self, z: c64) -> (Mat<c64>, Mat<c64>, c64) {
         let rom = self.rom;
         let r = rom.poles.len();
         let R = rom.Cp.nrows();
@@ -95,6 +101,7 @@ impl<'a> Condensed<'a> {
             if c == 0 { w } else { -w * w }
         });
         let g = &rom.residues * &W;
+        let pole_sum: c64 = (0..r).map(|k| W[(k, 0)]).sum();
         let su = &self.coupling.su;
         let G = Mat::<c64>::from_fn(R, 2 * R, |i, j| g[(i + R * j, 0)] * su[j]);
         let Gd = Mat::<c64>::from_fn(R, 2 * R, |i, j| g[(i + R * j, 1)] * su[j]);
@@ -110,7 +117,7 @@ impl<'a> Condensed<'a> {
             let d = if i == j { one } else { zero };
             d - KGd[(i, j)]
         });
-        (T, Td)
+        (T, Td, pole_sum)
     }
 
     /// Newton from `guess` [1/s]; `None` if it does not converge (the
@@ -192,13 +199,11 @@ impl<'a> Condensed<'a> {
     /// of being thrown off by the pole.
     fn log_derivative(&self, lam: c64) -> (c64, faer::linalg::solvers::PartialPivLu<c64>) {
         let dt = self.coupling.dt;
-        let one = c64::new(1.0, 0.0);
         let z = (lam * dt).exp();
-        let (T, Td) = self.t_and_derivative(z);
+        let (T, Td, poles) = self.t_parts(z);
         let lu = T.partial_piv_lu();
         let Y = lu.solve(&Td);
         let tr: c64 = (0..Y.nrows()).map(|i| Y[(i, i)]).sum();
-        let poles: c64 = self.rom.poles.iter().map(|p| one / (z - p)).sum();
         ((tr + poles) * z * dt, lu)
     }
 
