@@ -425,15 +425,19 @@ mod tests {
         }
     }
 
+    /// The fast-path flutter model of `case` (the probes' set-up).
+    fn fast_model(case: &Case) -> FlutterModel {
+        let comps = crate::pipeline::component_modes(case).unwrap();
+        let system = crate::pipeline::system_modes(case, &comps).unwrap();
+        let basis = aero_basis(case, &comps, Solver::Fast).unwrap();
+        flutter_model(case, &system, &basis).unwrap()
+    }
+
     /// Probe (not run by default): share of the eigensolver in one speed.
     #[test]
     #[ignore]
     fn duke_eigensolver_share_probe() {
-        let case = Case::duke();
-        let comps = crate::pipeline::component_modes(&case).unwrap();
-        let system = crate::pipeline::system_modes(&case, &comps).unwrap();
-        let basis = aero_basis(&case, &comps, Solver::Fast).unwrap();
-        let model = flutter_model(&case, &system, &basis).unwrap();
+        let model = fast_model(&Case::duke());
         let rom = model.rom.as_ref().unwrap();
         for (name, n) in [("full", 0), ("reduced", 1)] {
             let (mut tb, mut te) = (0.0, 0.0);
@@ -463,10 +467,6 @@ mod tests {
         }
     }
 
-    /// Probe (not run by default): numerical rank of the lattice powers
-    /// M_a^(2^k) — the doubling Gramians' squarings become low-rank once the
-    /// wake has convected (M^128: rank ≈ 150 at 1e-15), the basis of a
-    /// cheaper Gramian tail (docs/performance.md).
     /// Probe (not run by default): the fast sweep at θ_C = 85°, where the
     /// first branch is a real root among the wake's real lag roots.
     #[test]
@@ -474,10 +474,7 @@ mod tests {
     fn theta_c_85_probe() {
         let case = crate::pipeline::case_with_value(&Case::duke(), "C.fold_angle", 85.0).unwrap();
         let speeds: Vec<f64> = case.speeds();
-        let comps = crate::pipeline::component_modes(&case).unwrap();
-        let system = crate::pipeline::system_modes(&case, &comps).unwrap();
-        let basis = aero_basis(&case, &comps, Solver::Fast).unwrap();
-        let model = flutter_model(&case, &system, &basis).unwrap();
+        let model = fast_model(&case);
         let t = std::time::Instant::now();
         let fast = sweep_model(&model, 1.225, &speeds, Scheme::Exact, &|_| {}).unwrap();
         eprintln!(
@@ -488,6 +485,10 @@ mod tests {
         );
     }
 
+    /// Probe (not run by default): numerical rank of the lattice powers
+    /// M_a^(2^k) — the doubling Gramians' squarings become low-rank once the
+    /// wake has convected (M^128: rank ≈ 150 at 1e-15), the basis of a
+    /// cheaper Gramian tail (docs/performance.md).
     #[test]
     #[ignore]
     fn lattice_power_rank_probe() {
