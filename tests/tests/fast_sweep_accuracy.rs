@@ -1,11 +1,16 @@
-//! Issue 7's accuracy requirement for the fast path (Newton continuation on
-//! the balanced reduced lattice, points checked on the full-order
-//! Hessenberg lattice): on the duke case, a hump-mode configuration
-//! (θ_C = 30°, docs/flutter_validation.md) and a large fold angle (θ_B = 70°,
-//! the paper's Fig. 14 configuration), the critical flutter and divergence
-//! speeds equal the dense full-order sweep's to 0.01 m/s, every flutter
-//! point's error estimate covers its actual difference, and the branch
-//! roots agree to 0.1 % (|λ_fast − λ_full| / |λ_full| at every grid speed).
+//! Issue 7's accuracy requirement for the fast paths: on the duke case, a
+//! hump-mode configuration (θ_C = 30°, docs/flutter_validation.md) and a
+//! large fold angle (θ_B = 70°, the paper's Fig. 14 configuration), the
+//! critical flutter and divergence speeds equal the dense full-order
+//! sweep's to 0.01 m/s, every flutter point's error estimate covers its
+//! actual difference, and the branch roots agree to 0.1 %
+//! (|λ_fast − λ_full| / |λ_full| at every grid speed).
+//!
+//! The default fast path (Newton continuation on the full-order lattice
+//! with its wake eliminated) has no model error, so its branch roots are
+//! held to 1e-8 instead (Newton and eigen-solver rounding, ≈ 1e-12 seen);
+//! the reduced path (balanced truncation, `Solver::Reduced`) to the
+//! issue's 0.1 % on the duke case.
 //!
 //! The reference is foldwing's own dense full-order sweep (the paper's
 //! per-speed eigenproblem of Eq. 20), not a published value.
@@ -14,7 +19,7 @@ use fw_core::aeroelastic::{Scheme, Solver, SweepResult};
 use fw_core::case::Case;
 use fw_core::pipeline::{self, FlutterModel};
 
-fn both(overrides: &[(&str, &str)], speeds: &[f64]) -> (SweepResult, SweepResult) {
+fn both(solver: Solver, overrides: &[(&str, &str)], speeds: &[f64]) -> (SweepResult, SweepResult) {
     let ov: Vec<(String, String)> = overrides
         .iter()
         .map(|(k, v)| (k.to_string(), v.to_string()))
@@ -22,17 +27,21 @@ fn both(overrides: &[(&str, &str)], speeds: &[f64]) -> (SweepResult, SweepResult
     let case = Case::duke().with_overrides(&ov).unwrap();
     let comps = pipeline::component_modes(&case).unwrap();
     let system = pipeline::system_modes(&case, &comps).unwrap();
-    let basis = pipeline::aero_basis(&case, &comps, Solver::Fast).unwrap();
+    let basis = pipeline::aero_basis(&case, &comps, solver).unwrap();
     let model = pipeline::flutter_model(&case, &system, &basis).unwrap();
     let rho = case.flow.density;
     let fast = pipeline::sweep_model(&model, rho, speeds, Scheme::Exact, &|_| {}).unwrap();
-    let full_model = FlutterModel { rom: None, ..model };
+    let full_model = FlutterModel {
+        rom: None,
+        exact: None,
+        ..model
+    };
     let full = pipeline::sweep_model(&full_model, rho, speeds, Scheme::Exact, &|_| {}).unwrap();
     (fast, full)
 }
 
-fn assert_agree(name: &str, fast: &SweepResult, full: &SweepResult) {
-    assert_eq!(fast.solver, "fast");
+fn assert_agree(name: &str, fast: &SweepResult, full: &SweepResult, solver: &str, branch_tol: f64) {
+    assert_eq!(fast.solver, solver);
     assert_eq!(full.solver, "full");
     assert_eq!(
         fast.flutter.len(),
@@ -85,32 +94,49 @@ fn assert_agree(name: &str, fast: &SweepResult, full: &SweepResult) {
         "{name}: worst branch root difference {:.2e} (branch {}, {} m/s)",
         worst.0, worst.1, worst.2
     );
-    assert!(worst.0 <= 1e-3, "{name}: {worst:?}");
+    assert!(worst.0 <= branch_tol, "{name}: {worst:?}");
 }
 
 #[test]
 fn fast_matches_full_duke() {
     let speeds: Vec<f64> = (0..=35).map(|k| 5.0 + k as f64).collect();
-    let (fast, full) = both(&[], &speeds);
+    let (fast, full) = both(Solver::Fast, &[], &speeds);
     assert!(fast.critical.is_some());
-    assert_agree("duke", &fast, &full);
+    assert_agree("duke", &fast, &full, "fast", 1e-8);
+}
+
+#[test]
+fn reduced_matches_full_duke() {
+    let speeds: Vec<f64> = (0..=35).map(|k| 5.0 + k as f64).collect();
+    let (fast, full) = both(Solver::Reduced, &[], &speeds);
+    assert!(fast.critical.is_some());
+    assert_agree("duke (reduced)", &fast, &full, "reduced", 1e-3);
 }
 
 #[test]
 fn fast_matches_full_hump_theta_c_30() {
     let speeds: Vec<f64> = (0..=20).map(|k| 30.0 + 0.5 * k as f64).collect();
-    let (fast, full) = both(&[("C.fold_angle", "30.0")], &speeds);
+    let (fast, full) = both(Solver::Fast, &[("C.fold_angle", "30.0")], &speeds);
     assert!(
         fast.flutter.iter().any(|f| f.kind == "offset"),
         "{:?}",
         fast.flutter
     );
-    assert_agree("theta_C = 30", &fast, &full);
+    assert_agree("theta_C = 30", &fast, &full, "fast", 1e-8);
 }
 
 #[test]
 fn fast_matches_full_large_fold_theta_b_70() {
     let speeds: Vec<f64> = (0..=35).map(|k| 5.0 + k as f64).collect();
-    let (fast, full) = both(&[("B.fold_angle", "70.0")], &speeds);
-    assert_agree("theta_B = 70", &fast, &full);
+    let (fast, full) = both(Solver::Fast, &[("B.fold_angle", "70.0")], &speeds);
+    assert_agree("theta_B = 70", &fast, &full, "fast", 1e-8);
+}
+
+/// Fig. 13's last angle: the continuation needs its local root searches
+/// (the deepest bisection level) on this grid.
+#[test]
+fn fast_matches_full_large_fold_theta_b_85() {
+    let speeds: Vec<f64> = (0..=35).map(|k| 5.0 + k as f64).collect();
+    let (fast, full) = both(Solver::Fast, &[("B.fold_angle", "85.0")], &speeds);
+    assert_agree("theta_B = 85", &fast, &full, "fast", 1e-8);
 }

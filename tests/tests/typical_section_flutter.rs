@@ -239,7 +239,7 @@ support = "clamped"
         (h - (p[0] - x_ea) * al, -al)
     });
     let disc_sys = aero.discrete_system(&samples).unwrap();
-    let pre = Precomputed::new(&aero_operator(&disc_sys)).unwrap();
+    let pre = Precomputed::new(&aero_operator(&disc_sys, &aero.lattice)).unwrap();
     let structure = Structure {
         omega: lam.iter().map(|l| l.sqrt()).collect(),
         damping_ratio: 0.0,

@@ -141,9 +141,10 @@ enum Quantity {
 /// Solver options of `fw sweep` and `fw study`.
 #[derive(Args)]
 struct SolveArgs {
-    /// `fast`: balanced reduced lattice, flutter/divergence points checked
-    /// on the full model; `full`: the dense full-order eigenproblem at
-    /// every speed (the reference).
+    /// `fast`: Newton continuation of the branch roots on the full-order
+    /// lattice with its wake eliminated (exact, no model reduction);
+    /// `full`: the dense full-order eigenproblem at every speed (the
+    /// reference).
     #[arg(long, value_enum, default_value_t = SolverArg::Fast)]
     solver: SolverArg,
     /// Structural time step: `exact` (exponential, exact structural roots

@@ -103,8 +103,9 @@ impl PySweepResult {
 }
 
 /// Eigen-sweep of `case` over `speeds` [m/s] (default: the case's
-/// `flow.speeds` grid) with `solver` "fast" (reduced lattice, critical
-/// points checked on the full model) or "full", structural step `scheme`
+/// `flow.speeds` grid) with `solver` "fast" (Newton continuation on the
+/// full-order lattice with its wake eliminated) or "full" (dense
+/// eigenproblem per speed), structural step `scheme`
 /// "exact" or "trapezoidal". GIL released. ValueError for bad input, a
 /// SolverError subclass on numerical failure.
 #[pyfunction]

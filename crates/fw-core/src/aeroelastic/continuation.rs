@@ -30,7 +30,7 @@ use crate::error::{Error, Result};
 
 use super::sweep::{
     self, RootSource, Roots, SweepResult, TrackParams, assign, check_speeds, divergence_point,
-    flutter_points, nearest, verify_divergence, verify_flutter,
+    flutter_points, verify_divergence, verify_flutter,
 };
 use super::transfer::{BranchRoot, mac};
 
@@ -38,6 +38,9 @@ use super::transfer::{BranchRoot, mac};
 type Solve<'a> = dyn Fn(&[c64]) -> Result<Vec<Option<BranchRoot>>> + 'a;
 /// The same at a given continuation parameter (speed or air fraction).
 type SolveAt<'a> = dyn Fn(f64, &[c64]) -> Result<Vec<Option<BranchRoot>>> + 'a;
+/// The nearest-first assignment at a continuation parameter (see
+/// [`BranchSolver::assign_near`]).
+type Assign<'a> = dyn Fn(f64, &[c64], &[f64]) -> Result<(Roots, Vec<usize>)> + 'a;
 
 /// Smallest MAC between a branch's null vectors at two consecutive
 /// continuation points for the step to count as continuous.
@@ -52,6 +55,28 @@ pub trait BranchSolver: Sync {
     fn divergent(&self, speed: f64) -> Result<bool>;
     /// All roots of the same model at `speed` (dense fallback).
     fn dense(&self) -> &dyn RootSource;
+    /// The roots at `speed` with the density scaled by `air`, assigned
+    /// nearest-first to the predictions `pred` (the dense sweep's rule):
+    /// the roots the choice was made from and the pick per prediction.
+    /// `within[b]` bounds the distance of some root from `pred[b]` (a local
+    /// search may use it); by default all roots of the dense model.
+    fn assign_near(
+        &self,
+        speed: f64,
+        air: f64,
+        pred: &[c64],
+        within: &[f64],
+    ) -> Result<(Roots, Vec<usize>)> {
+        let _ = within;
+        let roots = self.dense().roots_with_air(speed, air)?;
+        let pick = assign(pred, &roots)?;
+        Ok((roots, pick))
+    }
+    /// The roots at `speed` with no air, among them the structural ones
+    /// the branches start from.
+    fn no_air(&self, speed: f64) -> Result<Roots> {
+        self.dense().roots_with_air(speed, 0.0)
+    }
     /// The full-order root nearest a converged `root` at `speed`.
     fn full_root(&self, speed: f64, root: &BranchRoot) -> Result<c64>;
     /// Another root than `found` (and its conjugate) by deflated Newton
@@ -157,7 +182,7 @@ fn accept(
 #[allow(clippy::too_many_arguments)]
 fn step(
     solve: &SolveAt<'_>,
-    dense: &dyn Fn(f64) -> Result<Roots>,
+    dense: &Assign<'_>,
     partner: &dyn Fn(f64, c64, c64, f64) -> Result<Option<c64>>,
     t0: f64,
     old: &State,
@@ -209,8 +234,13 @@ fn step(
         None => {
             // Deepest level: the dense sweep's nearest-first assignment on
             // all roots, then Newton from them for the null vectors.
-            let roots = dense(t1)?;
-            let pick = assign(&pred, &roots)?;
+            let within: Vec<f64> = sol
+                .iter()
+                .zip(&pred)
+                .zip(&scale)
+                .map(|((r, l), s)| r.as_ref().map_or(p.max_jump * s, |r| (r.lambda - l).norm()))
+                .collect();
+            let (roots, pick) = dense(t1, &pred, &within)?;
             with_vectors(solve, t1, &roots, &pick, old)?
         }
     };
@@ -254,7 +284,9 @@ fn root_near(
     if let Some(r) = solver.solve(speed, 1.0, &[guess])?.pop().flatten() {
         return Ok(r);
     }
-    let l = nearest(solver.dense(), speed, guess, evals)?;
+    *evals += 1;
+    let (roots, pick) = solver.assign_near(speed, 1.0, &[guess], &[guess.norm() + 1.0])?;
+    let l = roots.lambda[pick[0]];
     solver
         .solve(speed, 1.0, &[l])?
         .pop()
@@ -263,6 +295,96 @@ fn root_near(
             what: format!("Newton on a branch root at {speed} m/s, even from the dense root"),
             iterations: 0,
         })
+}
+
+/// The dense sweep's nearest-first assignment of the predictions `pred`
+/// from local root searches: `disc(c, ρ)` gives every root with
+/// `|λ − c| ≤ ρ` (`None` if too many to separate). Each prediction's disc
+/// starts at `within[b]` (a distance at which some root is known) and
+/// doubles while its branch finds no free root in it; the greedy choice on
+/// the pairs inside the discs is then the one on all roots, since every
+/// branch's pick is nearer than anything outside its disc. `None` if the
+/// discs cannot be settled (the caller solves densely).
+pub(super) fn assign_local(
+    speed: f64,
+    pred: &[c64],
+    within: &[f64],
+    disc: &dyn Fn(c64, f64) -> Result<Option<Vec<c64>>>,
+) -> Result<Option<(Roots, Vec<usize>)>> {
+    let nb = pred.len();
+    let scale: Vec<f64> = pred.iter().map(|p| p.norm() + 1.0).collect();
+    let mut radius: Vec<f64> = within
+        .iter()
+        .zip(&scale)
+        .map(|(w, s)| w * (1.0 + 1e-6) + 1e-9 * s)
+        .collect();
+    let mut found: Vec<c64> = Vec::new();
+    let mut stale = vec![true; nb];
+    for _ in 0..24 {
+        for b in 0..nb {
+            if !stale[b] {
+                continue;
+            }
+            match disc(pred[b], radius[b])? {
+                Some(roots) => {
+                    for l in roots {
+                        let tiny = 1e-9 * (l.norm() + 1.0);
+                        if !found.iter().any(|f| (f - l).norm() <= tiny) {
+                            found.push(l);
+                        }
+                    }
+                    stale[b] = false;
+                }
+                None => {
+                    // Too many roots to separate: a smaller disc, unless it
+                    // would no longer reach the known root.
+                    if radius[b] * 0.5 < within[b] {
+                        return Ok(None);
+                    }
+                    radius[b] *= 0.5;
+                }
+            }
+        }
+        if stale.iter().any(|&s| s) {
+            continue;
+        }
+        let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
+        for b in 0..nb {
+            for (k, l) in found.iter().enumerate() {
+                let d = (l - pred[b]).norm();
+                if d <= radius[b] {
+                    pairs.push((d / scale[b], b, k));
+                }
+            }
+        }
+        pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut pick = vec![usize::MAX; nb];
+        let mut used = vec![false; found.len()];
+        for (_, b, k) in pairs {
+            if pick[b] == usize::MAX && !used[k] {
+                pick[b] = k;
+                used[k] = true;
+            }
+        }
+        if !pick.contains(&usize::MAX) {
+            let real = found.iter().map(|l| l.im == 0.0).collect();
+            return Ok(Some((
+                Roots {
+                    speed,
+                    lambda: found,
+                    real,
+                },
+                pick,
+            )));
+        }
+        for b in 0..nb {
+            if pick[b] == usize::MAX {
+                radius[b] *= 2.0;
+                stale[b] = true;
+            }
+        }
+    }
+    Ok(None)
 }
 
 /// The fast sweep over `speeds` [m/s]: branches from `structural` (one
@@ -280,9 +402,9 @@ pub fn sweep_continued(
     check_speeds(speeds)?;
     let mut evals = 0usize;
     let u0 = speeds[0];
-    // Start: the structural roots with no air (one dense solve, assigned
-    // nearest-first as in the dense sweep), then a homotopy in density.
-    let no_air = solver.dense().roots_with_air(u0, 0.0)?;
+    // Start: the structural roots with no air (assigned nearest-first as
+    // in the dense sweep), then a homotopy in density.
+    let no_air = solver.no_air(u0)?;
     evals += 1;
     let pick0 = assign(structural, &no_air)?;
     let lam0: Vec<c64> = pick0.iter().map(|&k| no_air.lambda[k]).collect();
@@ -303,7 +425,7 @@ pub fn sweep_continued(
     };
     let nb = structural.len();
     let by_air = |a: f64, g: &[c64]| solver.solve(u0, a, g);
-    let dense_air = |a: f64| solver.dense().roots_with_air(u0, a);
+    let dense_air = |a: f64, g: &[c64], w: &[f64]| solver.assign_near(u0, a, g, w);
     let partner_air = |a: f64, g: c64, f: c64, rad: f64| solver.partner(u0, a, g, f, rad);
     let mut slope = vec![c64::new(0.0, 0.0); nb];
     let n_air = 8;
@@ -326,7 +448,7 @@ pub fn sweep_continued(
         slope = sl;
     }
     let by_speed = |u: f64, g: &[c64]| solver.solve(u, 1.0, g);
-    let dense_speed = |u: f64| solver.dense().roots(u);
+    let dense_speed = |u: f64, g: &[c64], w: &[f64]| solver.assign_near(u, 1.0, g, w);
     let partner_speed = |u: f64, g: c64, f: c64, rad: f64| solver.partner(u, 1.0, g, f, rad);
     let mut slope = vec![c64::new(0.0, 0.0); nb];
     let mut history = vec![state.lam.clone()];

@@ -13,12 +13,18 @@
 //! - [`sweep`]: all roots per speed (dense, parallel over speeds), branch
 //!   tracking, flutter onset/offset and divergence, refined to 0.01 m/s —
 //!   the full-order reference path;
-//! - [`reduced`], [`hessenberg`]: the per-geometry products of the fast
-//!   path (balanced reduced lattice in pole–residue form; the full lattice
-//!   in Hessenberg form for its checks);
+//! - [`wake_elimination`]: the per-geometry product of the fast path, the
+//!   full-order lattice transfer function with the wake's delay line
+//!   eliminated in closed form (exact, O(M³) once per geometry);
 //! - [`transfer`], [`continuation`]: the fast path per speed — Eq. (20)
 //!   condensed onto the 2R structural coordinates and Newton continuation
-//!   of the branch roots, with the same refinement and full-order checks.
+//!   of the branch roots (contour-integral root searches where the
+//!   continuation must choose among nearby roots), with the same
+//!   refinement as the dense sweep;
+//! - [`reduced`], [`hessenberg`], [`delay_line`]: the earlier fast path,
+//!   kept as `Solver::Reduced` for comparison and for operators without a
+//!   delay-line wake (balanced reduced lattice in pole–residue form, its
+//!   points checked on the full lattice in Hessenberg form).
 
 use faer::{Mat, c64};
 
@@ -32,21 +38,27 @@ pub mod reduced;
 pub mod state_space;
 pub mod sweep;
 pub mod transfer;
+pub mod wake_elimination;
 
 pub use discretize::Scheme;
-pub use state_space::{AeroOperator, Pencil, Precomputed, Structure};
+pub use state_space::{AeroOperator, Pencil, Precomputed, Structure, WakeLayout, WakeStrip};
 pub use sweep::{Branch, Critical, Divergence, FlutterPoint, Roots, SweepResult, TrackParams};
 
 /// Which eigen-solver a sweep uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Solver {
-    /// Newton continuation of the branch roots on the balanced reduced
-    /// lattice; flutter/divergence checked on the full model ([`sweep_fast`]).
+    /// Newton continuation of the branch roots on the full-order lattice
+    /// with its wake eliminated ([`sweep_exact`]).
     #[default]
     Fast,
     /// The dense full-order eigenproblem at every speed ([`sweep_full`]).
     Full,
+    /// Newton continuation on the balanced reduced lattice, flutter and
+    /// divergence checked on the full model ([`sweep_reduced`]; the earlier
+    /// fast path, kept for comparison and for operators without a
+    /// delay-line wake).
+    Reduced,
 }
 
 /// A real matrix as a complex one.
@@ -57,17 +69,17 @@ pub(crate) fn to_complex(m: &Mat<f64>) -> Mat<c64> {
 /// Default relative H∞ error bound of the reduced lattice (see [`reduced`]).
 pub const ROM_TOLERANCE: f64 = 1e-4;
 
-/// What the fast path needs per geometry: the balanced reduced lattice and
-/// the full-order lattice in Hessenberg form that checks it.
+/// What the reduced path needs per geometry: the balanced reduced lattice
+/// and the full-order lattice in Hessenberg form that checks it.
 #[derive(Debug, Clone)]
-pub struct FastAero {
+pub struct BalancedAero {
     /// The reduced lattice (per-speed work).
     pub reduced: reduced::ReducedAero,
     /// The full lattice in Hessenberg form (checks of the results).
     pub full: hessenberg::HessenbergAero,
 }
 
-impl FastAero {
+impl BalancedAero {
     /// Reduce the lattice of `pre` (balanced truncation to `tolerance`,
     /// Hessenberg form); once per geometry.
     pub fn new(pre: &Precomputed, tolerance: f64) -> Result<Self> {
@@ -75,7 +87,7 @@ impl FastAero {
             || reduced::ReducedAero::new(pre, tolerance, pre.n_gamma()),
             || hessenberg::HessenbergAero::new(pre),
         );
-        Ok(FastAero {
+        Ok(BalancedAero {
             reduced: reduced?,
             full: full?,
         })
@@ -83,7 +95,7 @@ impl FastAero {
 
     /// Both in new modal coordinates `q = T ν` (no refactoring).
     pub fn project(&self, T: &Mat<f64>) -> Result<Self> {
-        Ok(FastAero {
+        Ok(BalancedAero {
             reduced: self.reduced.project(T)?,
             full: self.full.project(T)?,
         })
@@ -300,16 +312,154 @@ impl continuation::BranchSolver for ReducedOrder<'_> {
     }
 }
 
-/// The fast sweep: branches continued by Newton on the balanced reduced
-/// lattice `rom` condensed onto the structure ([`continuation`],
-/// [`transfer`]); every flutter and divergence point carries an error
+/// Branch roots by Newton on the full-order lattice with its wake
+/// eliminated ([`wake_elimination`]): the default fast path, exact (no
+/// model reduction), the dense full-order solve as its fallback.
+pub struct ExactOrder<'a> {
+    /// The lattice with its wake eliminated.
+    pub aero: &'a wake_elimination::ExactAero,
+    /// The same model densely (start-up, deepest bisection, checks).
+    pub full: FullOrder<'a>,
+}
+
+impl ExactOrder<'_> {
+    fn condensed(
+        &self,
+        speed: f64,
+        air: f64,
+    ) -> Result<transfer::Condensed<'_, wake_elimination::ExactAero>> {
+        let f = &self.full;
+        let c = self
+            .aero
+            .coupling(f.structure, speed, air * f.density, f.scheme)?;
+        Ok(transfer::Condensed::new(self.aero, c))
+    }
+}
+
+impl continuation::BranchSolver for ExactOrder<'_> {
+    fn solve(
+        &self,
+        speed: f64,
+        air: f64,
+        guesses: &[c64],
+    ) -> Result<Vec<Option<transfer::BranchRoot>>> {
+        use rayon::prelude::*;
+        let t = self.condensed(speed, air)?;
+        guesses.par_iter().map(|&g| t.newton(g)).collect()
+    }
+
+    fn divergent(&self, speed: f64) -> Result<bool> {
+        self.condensed(speed, 1.0)?.divergent()
+    }
+
+    fn dense(&self) -> &dyn sweep::RootSource {
+        &self.full
+    }
+
+    /// With no air the coupled map is block triangular: its roots are the
+    /// lattice's and the structure's, and the branches start from the
+    /// latter (Φ of the structural step, 2R × 2R).
+    fn no_air(&self, speed: f64) -> Result<Roots> {
+        let f = &self.full;
+        let dt = self.aero.panel_length / speed;
+        let blocks = state_space::StructuralBlocks::new(f.structure, dt, 0.0, f.scheme);
+        roots_of(&blocks.phi, speed, dt, "the structural step")
+    }
+
+    fn partner(
+        &self,
+        speed: f64,
+        air: f64,
+        guess: c64,
+        found: c64,
+        radius: f64,
+    ) -> Result<Option<c64>> {
+        Ok(self
+            .condensed(speed, air)?
+            .newton_deflated(guess, &[found], radius)?
+            .map(|r| r.lambda))
+    }
+
+    /// Local contour searches around the predictions
+    /// ([`transfer::Condensed::roots_in_disc`]) instead of the dense
+    /// full-order solve, which stays the fallback.
+    fn assign_near(
+        &self,
+        speed: f64,
+        air: f64,
+        pred: &[c64],
+        within: &[f64],
+    ) -> Result<(Roots, Vec<usize>)> {
+        let t = self.condensed(speed, air)?;
+        let disc = |c: c64, r: f64| t.roots_in_disc(c, r);
+        if let Some(done) = continuation::assign_local(speed, pred, within, &disc)? {
+            return Ok(done);
+        }
+        let roots = sweep::RootSource::roots_with_air(&self.full, speed, air)?;
+        let pick = sweep::assign(pred, &roots)?;
+        Ok((roots, pick))
+    }
+
+    /// The roots are the full-order ones already.
+    fn full_root(&self, _speed: f64, root: &transfer::BranchRoot) -> Result<c64> {
+        Ok(root.lambda)
+    }
+}
+
+/// The exact fast sweep: branches continued by Newton on the full-order
+/// lattice with its wake eliminated ([`wake_elimination`]), so every root
+/// is the full-order one to the Newton tolerance; the dense full-order
+/// solve (`pre`) only where the continuation cannot decide.
+#[allow(clippy::too_many_arguments)]
+pub fn sweep_exact(
+    pre: &Precomputed,
+    aero: &wake_elimination::ExactAero,
+    structure: &Structure,
+    density: f64,
+    speeds: &[f64],
+    scheme: Scheme,
+    params: &TrackParams,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<SweepResult> {
+    check_sweep(structure, pre.panel_length, density, speeds)?;
+    faer::set_global_parallelism(faer::Par::Seq);
+    let full = FullOrder {
+        pre,
+        structure,
+        density,
+        scheme,
+    };
+    let fast = ExactOrder {
+        aero,
+        full: FullOrder {
+            pre,
+            structure,
+            density,
+            scheme,
+        },
+    };
+    let mut r = continuation::sweep_continued(
+        &fast,
+        &full,
+        speeds,
+        &structural_roots(structure),
+        params,
+        progress,
+    )?;
+    r.aero_order = aero.order();
+    Ok(r)
+}
+
+/// The reduced sweep (`Solver::Reduced`): branches continued by Newton on
+/// the balanced reduced lattice `rom` condensed onto the structure
+/// ([`continuation`], [`transfer`]); every flutter and divergence point carries an error
 /// estimate from the reduction's H∞ bound and is checked (and if needed
 /// corrected) on the full-order model `pre` where that estimate exceeds the
 /// speed tolerance.
 #[allow(clippy::too_many_arguments)]
-pub fn sweep_fast(
+pub fn sweep_reduced(
     pre: &Precomputed,
-    fast_aero: &FastAero,
+    fast_aero: &BalancedAero,
     structure: &Structure,
     density: f64,
     speeds: &[f64],
@@ -342,6 +492,7 @@ pub fn sweep_fast(
         progress,
     )?;
     r.aero_order = rom.order();
+    r.solver = "reduced".into();
     Ok(r)
 }
 

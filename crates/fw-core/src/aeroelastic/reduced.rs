@@ -102,6 +102,65 @@ pub struct Coupling {
     pub su: Vec<f64>,
 }
 
+/// The structural blocks `X_x`, `K` of the coupled map condensed onto the
+/// structure (see the module doc) for a lattice with feed-through `D₀`,
+/// `D₁` (R × 2R) and element size `panel_length` [m], at `speed` [m/s] and
+/// `density` [kg/m³]: `H = I − ρU G D₁ S_U`, `X_x = H⁻¹(Φ + ρU G D₀ S_U)`,
+/// `K = H⁻¹ ρU G`.
+pub fn coupling(
+    D0: &Mat<f64>,
+    D1: &Mat<f64>,
+    panel_length: f64,
+    structure: &Structure,
+    speed: f64,
+    density: f64,
+    scheme: Scheme,
+) -> Result<Coupling> {
+    let R = D0.nrows();
+    if structure.omega.len() != R {
+        return Err(Error::input(
+            "modes.system_modes",
+            "structure and aero model sizes differ",
+        ));
+    }
+    let dt = panel_length / speed;
+    let blocks = StructuralBlocks::new(structure, dt, density * speed, scheme);
+    let su: Vec<f64> = (0..2 * R)
+        .map(|j| if j < R { 1.0 } else { speed })
+        .collect();
+    let H = Mat::<f64>::from_fn(2 * R, 2 * R, |i, j| {
+        let (m, g) = blocks.gq[i];
+        f64::from(u8::from(i == j)) - g * D1[(m, j)] * su[j]
+    });
+    let Rhs = Mat::<f64>::from_fn(2 * R, 3 * R, |i, j| {
+        let (m, g) = blocks.gq[i];
+        if j < 2 * R {
+            blocks.phi[(i, j)] + g * D0[(m, j)] * su[j]
+        } else {
+            blocks.g(i, j - 2 * R)
+        }
+    });
+    let lu = H.partial_piv_lu();
+    let mut X = Rhs;
+    lu.solve_in_place(X.as_mut());
+    for j in 0..X.ncols() {
+        for i in 0..X.nrows() {
+            if !X[(i, j)].is_finite() {
+                return Err(Error::Numerical {
+                    what: format!("non-finite structural step at {speed} m/s (H singular?)"),
+                });
+            }
+        }
+    }
+    Ok(Coupling {
+        speed,
+        dt,
+        Xx: X.subcols(0, 2 * R).to_owned(),
+        K: X.subcols(2 * R, R).to_owned(),
+        su,
+    })
+}
+
 /// Eigen-decomposition `M_r = V diag(p) V⁻¹` of the reduced lattice, with
 /// `C_r V` and `V⁻¹ B_r`; an ill-conditioned V (a nearly defective M_r) is
 /// an error rather than a silently inaccurate transfer function.
@@ -488,49 +547,15 @@ impl ReducedAero {
         density: f64,
         scheme: Scheme,
     ) -> Result<Coupling> {
-        let R = self.D0.nrows();
-        if structure.omega.len() != R {
-            return Err(Error::input(
-                "modes.system_modes",
-                "structure and aero model sizes differ",
-            ));
-        }
-        let dt = self.panel_length / speed;
-        let blocks = StructuralBlocks::new(structure, dt, density * speed, scheme);
-        let su: Vec<f64> = (0..2 * R)
-            .map(|j| if j < R { 1.0 } else { speed })
-            .collect();
-        let H = Mat::<f64>::from_fn(2 * R, 2 * R, |i, j| {
-            let (m, g) = blocks.gq[i];
-            f64::from(u8::from(i == j)) - g * self.D1[(m, j)] * su[j]
-        });
-        let Rhs = Mat::<f64>::from_fn(2 * R, 3 * R, |i, j| {
-            let (m, g) = blocks.gq[i];
-            if j < 2 * R {
-                blocks.phi[(i, j)] + g * self.D0[(m, j)] * su[j]
-            } else {
-                blocks.g(i, j - 2 * R)
-            }
-        });
-        let lu = H.partial_piv_lu();
-        let mut X = Rhs;
-        lu.solve_in_place(X.as_mut());
-        for j in 0..X.ncols() {
-            for i in 0..X.nrows() {
-                if !X[(i, j)].is_finite() {
-                    return Err(Error::Numerical {
-                        what: format!("non-finite structural step at {speed} m/s (H singular?)"),
-                    });
-                }
-            }
-        }
-        Ok(Coupling {
+        coupling(
+            &self.D0,
+            &self.D1,
+            self.panel_length,
+            structure,
             speed,
-            dt,
-            Xx: X.subcols(0, 2 * R).to_owned(),
-            K: X.subcols(2 * R, R).to_owned(),
-            su,
-        })
+            density,
+            scheme,
+        )
     }
 
     /// The one-step map (r + 2R square) of the reduced coupled system,

@@ -24,12 +24,39 @@
 //! used by the sweep: with `H = I − ρU G F₊ P` (2R × 2R),
 //! `x⁺ = H⁻¹Φ x + H⁻¹ρU G (F₊M_a + F₋) Γ`, `Γ⁺ = M_a Γ + P x⁺`.
 
+use std::ops::Range;
+
 use faer::Mat;
 use faer::linalg::solvers::Solve;
 
 use crate::error::{Error, Result};
 
 use super::discretize::{ModeStep, Scheme, mode_step};
+
+/// One strip's wake in the state vector: its wing elements and the delay
+/// line of its wake elements 1 … N (Eq. 12's shedding, convection and
+/// last-element rows, see `aero::unsteady`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WakeStrip {
+    /// State indices of the strip's wing elements.
+    pub wing: Range<usize>,
+    /// State index of wake element 1 (shed at the trailing edge).
+    pub first_wake: usize,
+    /// Wake elements N ≥ 1.
+    pub n_wake: usize,
+}
+
+/// Where the wing and the wake's delay line sit in the state: the wing
+/// elements are `0 .. n_wing`, the wakes follow, strip by strip.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WakeLayout {
+    /// Wing elements M (the rows of the influence equations).
+    pub n_wing: usize,
+    /// Every strip's wake.
+    pub strips: Vec<WakeStrip>,
+    /// α of the last wake element (Hall's truncated wake) [-].
+    pub relaxation: f64,
+}
 
 /// What the aeroelastic stage needs from the lattice, in the system modal
 /// coordinates ν of the R kept modes; independent of airspeed.
@@ -50,6 +77,9 @@ pub struct AeroOperator {
     pub F_next: Mat<f64>,
     /// F₋ of Eq. (18), R × n.
     pub F_prev: Mat<f64>,
+    /// The wake's delay-line layout behind \[A\] and \[B\], if the
+    /// operator comes from a lattice (the exact fast path needs it).
+    pub wake: Option<WakeLayout>,
 }
 
 /// The structural half of Eq. (19) for all R modes over one step, in the
@@ -240,6 +270,7 @@ impl Precomputed {
                 E_slope: &op.E_slope * T,
                 F_next: Tt * &op.F_next,
                 F_prev: Tt * &op.F_prev,
+                wake: op.wake.clone(),
             },
         })
     }

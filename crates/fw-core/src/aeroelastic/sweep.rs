@@ -157,7 +157,9 @@ pub struct SweepResult {
     pub critical: Option<Critical>,
     /// Extra speeds evaluated for tracking and refinement.
     pub evaluations: usize,
-    /// "full" or "fast" (reduced aerodynamics, points checked on the full model).
+    /// "full", "fast" (Newton continuation on the full-order lattice with its
+    /// wake eliminated) or "reduced" (on the balanced reduced lattice,
+    /// points checked on the full model).
     pub solver: String,
     /// Order of the aerodynamic model (number of lattice states, or of the
     /// reduced model).
@@ -180,7 +182,7 @@ pub trait RootSource: Sync {
 }
 
 /// Nearest-first assignment of targets to roots (each root used once).
-pub(super) fn assign(targets: &[c64], roots: &Roots) -> Result<Vec<usize>> {
+pub fn assign(targets: &[c64], roots: &Roots) -> Result<Vec<usize>> {
     let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
     for (t, target) in targets.iter().enumerate() {
         for (k, l) in roots.lambda.iter().enumerate() {

@@ -19,6 +19,7 @@ fn synthetic(n: usize, R: usize, coupling: f64) -> AeroOperator {
         E_slope: Mat::from_fn(n, R, |i, j| coupling * h(i, j, 4)),
         F_next: Mat::from_fn(R, n, |i, j| coupling * h(i, j, 5)),
         F_prev: Mat::from_fn(R, n, |i, j| coupling * h(i, j, 6)),
+        wake: None,
     }
 }
 
@@ -149,7 +150,7 @@ fn condensed_roots_match_dense_maps() {
     let pre = Precomputed::new(&op).unwrap();
     let st = structure();
     // A deliberately loose reduction, so the full-order correction matters.
-    let fast = FastAero::new(&pre, 1e-2).unwrap();
+    let fast = BalancedAero::new(&pre, 1e-2).unwrap();
     assert!(fast.order() < 40);
     let rom = &fast.reduced;
     let (speed, rho) = (20.0, 1.2);

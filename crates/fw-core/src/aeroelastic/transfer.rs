@@ -1,31 +1,35 @@
-//! The fast path's per-speed work: Eq. (20) on the reduced lattice,
-//! condensed onto the 2R structural coordinates, and Newton's method on the
-//! roots of the branches.
+//! The fast path's per-speed work: Eq. (20) condensed onto the 2R
+//! structural coordinates, and Newton's method on the roots of the
+//! branches. The lattice enters only through its transfer function G(z)
+//! ([`LatticeTransfer`]): exact, with the wake eliminated
+//! ([`super::wake_elimination`], the default), or reduced
+//! ([`super::reduced`]).
 //!
-//! Eliminating ξ_r from `z (ξ_r, x) = S (ξ_r, x)` (S of [`super::reduced`]):
+//! Eliminating the lattice state ξ from `z (ξ, x) = S (ξ, x)`:
 //!
 //! ```text
 //!   T(z) x = 0,   T(z) = z I − X_x − K G(z) S_U,
-//!   G(z) = C_r (zI − M_r)⁻¹ B_r = Σ_k (C_r V)_k (V⁻¹ B_r)_k / (z − p_k),
+//!   G(z) = F_g (zI − M_a)⁻¹ M_a B_in          (exact),
+//!        = Σ_k (C_r V)_k (V⁻¹ B_r)_k / (z − p_k)  (reduced, r poles p_k),
 //! ```
 //!
-//! and `det(zI − S) = det(zI − M_r) · det T(z)`: away from the r
-//! aerodynamic poles p_k the roots of the 2R × 2R matrix function T are
-//! exactly the eigenvalues of S, and the aerodynamic transfer function G is
-//! the same speed-independent object at every airspeed (in step units).
-//! One evaluation costs O(r R²), so a branch root by Newton from the
-//! previous speed's root costs O(r R² + R³) per iteration instead of the
-//! O((r + 2R)³) dense eigenproblem.
+//! and `det(zI − S) = det(zI − M) · det T(z)` (M the lattice's one-step
+//! map): away from the lattice's own roots, the roots of the 2R × 2R matrix
+//! function T are exactly the eigenvalues of S, and G is the same
+//! speed-independent object at every airspeed (in step units). A branch
+//! root by Newton from the previous speed's root then costs a few
+//! evaluations of G instead of the O((n + 2R)³) dense eigenproblem.
 //!
-//! - Newton on the characteristic polynomial `det(zI − S) = 0` in λ [1/s]
-//!   through T (Lancaster's trace form plus the pole terms):
+//! - Newton through T (Lancaster's trace form):
 //!   `δλ = −1 / (Δt z (tr(T(z)⁻¹ T'(z)) + Σ_k 1/(z − p_k)))`, quadratic
-//!   for a simple root. The pole terms cancel the poles of det T, so a
-//!   root among the lattice's lag poles is approached as a root of a
-//!   polynomial rather than thrown off by a nearby pole.
+//!   for a simple root, with the pole terms for the reduced lattice only:
+//!   there they cancel the poles of det T (Newton on the characteristic
+//!   polynomial), so a root among the r lag poles is not thrown off by a
+//!   nearby pole; for the exact lattice the n ≈ 10³ roots of that
+//!   polynomial would bias the step (see [`super::wake_elimination`]).
 //! - Divergence: `sign det(I − S) = (−1)^(number of real z > 1)` (complex
-//!   pairs and real z < 1 contribute positive factors); the reduced lattice
-//!   is stable, so `det(I − M_r) > 0` and a real root has crossed z = 1
+//!   pairs and real z < 1 contribute positive factors); the lattice is
+//!   stable, so `det(I − M) > 0` and a real root has crossed z = 1
 //!   exactly when `det T(1) < 0`.
 //! - The full-order root near a reduced one ([`Condensed::full_root`]):
 //!   `T_full(z) = T(z) − K (G_full(z) − G(z)) S_U` with the exact lattice
@@ -49,6 +53,8 @@ use super::to_complex;
 const MAX_ITERATIONS: usize = 30;
 /// Relative step |δλ| / (|λ| + 1 s⁻¹) at which Newton has converged.
 const TOLERANCE: f64 = 1e-11;
+/// Quadrature points on the circle of [`Condensed::roots_in_disc`].
+pub const DISC_POINTS: usize = 32;
 
 /// A converged branch root with its null vectors.
 #[derive(Debug, Clone)]
@@ -63,18 +69,50 @@ pub struct BranchRoot {
     pub iterations: usize,
 }
 
+/// A lattice transfer function `G(z)` (R × 2R from the inputs `(ν̇, Uν)` to
+/// the generalized forces per ρU, feed-through removed, in step units):
+/// the reduced pole–residue form ([`ReducedAero`]) or the exact one with
+/// the wake eliminated ([`super::wake_elimination::ExactAero`]).
+pub trait LatticeTransfer: Sync {
+    /// `G(z)`, `dG/dz` and, where Newton should run on the characteristic
+    /// polynomial rather than on det T, the pole sum `Σ_k 1/(z − p_k)` of
+    /// the lattice's own one-step map (see [`Condensed::newton_deflated`]).
+    fn transfer(&self, z: c64) -> (Mat<c64>, Mat<c64>, Option<c64>);
+}
+
+impl LatticeTransfer for ReducedAero {
+    /// With the pole sum: the r ≈ 230 kept poles bias the polynomial's
+    /// log-derivative only by ≈ rΔt, and near a pole the polynomial form
+    /// keeps Newton on the coupled root there (the θ_C = 85° branch).
+    fn transfer(&self, z: c64) -> (Mat<c64>, Mat<c64>, Option<c64>) {
+        let r = self.poles.len();
+        let R = self.Cp.nrows();
+        // vec G = P w and vec G' = P (−w²) in one product, with the
+        // residues P[(i + R j), k] = (C_r V)_{ik} (V⁻¹B_r)_{kj}.
+        let W = Mat::<c64>::from_fn(r, 2, |k, c| {
+            let w = c64::new(1.0, 0.0) / (z - self.poles[k]);
+            if c == 0 { w } else { -w * w }
+        });
+        let g = &self.residues * &W;
+        let pole_sum: c64 = (0..r).map(|k| W[(k, 0)]).sum();
+        let G = Mat::<c64>::from_fn(R, 2 * R, |i, j| g[(i + R * j, 0)]);
+        let Gd = Mat::<c64>::from_fn(R, 2 * R, |i, j| g[(i + R * j, 1)]);
+        (G, Gd, Some(pole_sum))
+    }
+}
+
 /// The condensed system at one speed: T(z) and T'(z).
-pub struct Condensed<'a> {
-    rom: &'a ReducedAero,
+pub struct Condensed<'a, L: ?Sized = ReducedAero> {
+    rom: &'a L,
     /// The structural blocks at this speed.
     pub coupling: Coupling,
     Kc: Mat<c64>,
     Xc: Mat<c64>,
 }
 
-impl<'a> Condensed<'a> {
+impl<'a, L: LatticeTransfer + ?Sized> Condensed<'a, L> {
     /// Wrap the structural blocks of one speed.
-    pub fn new(rom: &'a ReducedAero, coupling: Coupling) -> Self {
+    pub fn new(rom: &'a L, coupling: Coupling) -> Self {
         Condensed {
             rom,
             Kc: to_complex(&coupling.K),
@@ -89,25 +127,19 @@ impl<'a> Condensed<'a> {
         (T, Td)
     }
 
-    /// `T(z)`, `dT/dz` and the pole sum `Σ_k 1/(z − p_k)`.
-    fn t_parts(&self, z: c64) -> (Mat<c64>, Mat<c64>, c64) {
-        let rom = self.rom;
-        let r = rom.poles.len();
-        let R = rom.Cp.nrows();
-        // vec G = P w and vec G' = P (−w²) in one product, with the
-        // residues P[(i + R j), k] = (C_r V)_{ik} (V⁻¹B_r)_{kj}.
-        let W = Mat::<c64>::from_fn(r, 2, |k, c| {
-            let w = c64::new(1.0, 0.0) / (z - rom.poles[k]);
-            if c == 0 { w } else { -w * w }
-        });
-        let g = &rom.residues * &W;
-        let pole_sum: c64 = (0..r).map(|k| W[(k, 0)]).sum();
+    /// `T(z)`, `dT/dz` and the lattice's pole sum if it has one.
+    fn t_parts(&self, z: c64) -> (Mat<c64>, Mat<c64>, Option<c64>) {
+        let (mut G, mut Gd, pole_sum) = self.rom.transfer(z);
         let su = &self.coupling.su;
-        let G = Mat::<c64>::from_fn(R, 2 * R, |i, j| g[(i + R * j, 0)] * su[j]);
-        let Gd = Mat::<c64>::from_fn(R, 2 * R, |i, j| g[(i + R * j, 1)] * su[j]);
+        for j in 0..G.ncols() {
+            for i in 0..G.nrows() {
+                G[(i, j)] *= su[j];
+                Gd[(i, j)] *= su[j];
+            }
+        }
         let KG = &self.Kc * &G;
         let KGd = &self.Kc * &Gd;
-        let n = 2 * R;
+        let n = self.Xc.nrows();
         let (zero, one) = (c64::new(0.0, 0.0), c64::new(1.0, 0.0));
         let T = Mat::<c64>::from_fn(n, n, |i, j| {
             let d = if i == j { z } else { zero };
@@ -120,13 +152,96 @@ impl<'a> Condensed<'a> {
         (T, Td, pole_sum)
     }
 
+    /// Every root λ [1/s] (Im λ ≥ 0) of the coupled map in the disc
+    /// `|λ − center| ≤ radius`, by Beyn's contour-integral method on T:
+    /// with `A_p = (1/2πi) ∮ μ^p T(λ)⁻¹ dλ` (μ = (λ − center)/radius, the
+    /// trapezoidal rule on [`DISC_POINTS`] points of the circle), the
+    /// eigenvalues μ inside are those of `U_kᴴ A₁ W_k Σ_k⁻¹` from the rank-k
+    /// SVD `A₀ = U Σ Wᴴ`; each is then polished by Newton. T⁻¹ is analytic
+    /// at the lattice's own poles (rank-one residues of T), so only coupled
+    /// roots are found — those a dense solve of the same map would give
+    /// there. `None` if the disc holds as many roots as T has rows (too
+    /// many to separate with A₀, A₁).
+    pub fn roots_in_disc(&self, center: c64, radius: f64) -> Result<Option<Vec<c64>>> {
+        let n = self.Xc.nrows();
+        let dt = self.coupling.dt;
+        let m = DISC_POINTS;
+        let mut A0 = Mat::<c64>::zeros(n, n);
+        let mut A1 = Mat::<c64>::zeros(n, n);
+        let mut scale = 0.0f64;
+        for j in 0..m {
+            let th = 2.0 * std::f64::consts::PI * (j as f64 + 0.5) / m as f64;
+            let e = c64::new(th.cos(), th.sin());
+            let lam = center + e * radius;
+            let (T, _, _) = self.t_parts((lam * dt).exp());
+            let X = T.partial_piv_lu().solve(Mat::<c64>::identity(n, n));
+            let w = e * (radius / m as f64);
+            for c in 0..n {
+                for r in 0..n {
+                    let x = X[(r, c)];
+                    A0[(r, c)] += w * x;
+                    A1[(r, c)] += w * e * x;
+                }
+            }
+            scale = scale.max(X.norm_l2());
+        }
+        if !(scale.is_finite() && A0.norm_l2().is_finite()) {
+            return Err(Error::Numerical {
+                what: format!(
+                    "contour integral of the condensed Eq. (20) around {center} 1/s at {} m/s",
+                    self.coupling.speed
+                ),
+            });
+        }
+        let svd = A0.thin_svd().map_err(|e| Error::Numerical {
+            what: format!("SVD of the contour moments: {e:?}"),
+        })?;
+        let sv = svd.S().column_vector();
+        let tol = 1e-10 * radius * scale;
+        let k = (0..n).filter(|&i| sv[i].re > tol).count();
+        if k == n {
+            return Ok(None);
+        }
+        let mut found: Vec<c64> = Vec::new();
+        if k == 0 {
+            return Ok(Some(found));
+        }
+        let Uk = svd.U().subcols(0, k);
+        let Wk = svd.V().subcols(0, k);
+        let mut Bm = Uk.adjoint() * &A1 * Wk;
+        for c in 0..k {
+            let inv = c64::new(1.0 / sv[c].re, 0.0);
+            for r in 0..k {
+                Bm[(r, c)] *= inv;
+            }
+        }
+        let mu = Bm.eigenvalues().map_err(|e| Error::NoConvergence {
+            what: format!("eigenvalues of the contour pencil: {e:?}"),
+            iterations: 0,
+        })?;
+        for u in mu {
+            let guess = center + u * radius;
+            let Some(r) = self.newton_deflated(guess, &[], 2.0 * radius)? else {
+                continue;
+            };
+            let l = r.lambda;
+            let tiny = 1e-9 * (l.norm() + 1.0);
+            if (l - center).norm() <= radius + tiny && !found.iter().any(|f| (f - l).norm() <= tiny)
+            {
+                found.push(l);
+            }
+        }
+        Ok(Some(found))
+    }
+
     /// Newton from `guess` [1/s]; `None` if it does not converge (the
     /// caller then shortens its continuation step).
     pub fn newton(&self, guess: c64) -> Result<Option<BranchRoot>> {
         self.newton_deflated(guess, &[], 10.0 * (guess.norm() + 1.0))
     }
 
-    /// Newton on `det(zI − S) / Π_j (λ − λ_j)` (see [`Self::log_derivative`]):
+    /// Newton on `det T / Π_j (λ − λ_j)` (or `det(zI − S) / Π_j (λ − λ_j)`,
+    /// see [`Self::log_derivative`]):
     /// a root other than the known roots `deflate` (each with its conjugate
     /// when complex), from `guess`, given up once an iterate is farther than
     /// `radius` [1/s] from it.
@@ -191,12 +306,12 @@ impl<'a> Condensed<'a> {
         Ok(None)
     }
 
-    /// `d/dλ ln det(z I − S)` at `z = e^{λΔt}` (S the reduced coupled map),
-    /// `= Δt z (tr(T(z)⁻¹ T'(z)) + Σ_k 1/(z − p_k))`, with the LU factors of
-    /// T(z). The pole terms make it the log-derivative of the characteristic
-    /// polynomial of S (`det(zI − M_r) det T(z)`), which has no poles: near
-    /// an aerodynamic pole Newton then sees the coupled roots there instead
-    /// of being thrown off by the pole.
+    /// `d/dλ ln det T(z)` at `z = e^{λΔt}`, `Δt z tr(T(z)⁻¹ T'(z))`, plus
+    /// `Δt z Σ_k 1/(z − p_k)` where the lattice supplies its pole sum (then
+    /// it is `d/dλ ln det(zI − S)`, the characteristic polynomial of the
+    /// coupled map, which has no poles: near an aerodynamic pole Newton sees
+    /// the coupled roots there instead of being thrown off by the pole);
+    /// with the LU factors of T(z).
     fn log_derivative(&self, lam: c64) -> (c64, faer::linalg::solvers::PartialPivLu<c64>) {
         let dt = self.coupling.dt;
         let z = (lam * dt).exp();
@@ -204,7 +319,7 @@ impl<'a> Condensed<'a> {
         let lu = T.partial_piv_lu();
         let Y = lu.solve(&Td);
         let tr: c64 = (0..Y.nrows()).map(|i| Y[(i, i)]).sum();
-        ((tr + poles) * z * dt, lu)
+        ((tr + poles.unwrap_or_default()) * z * dt, lu)
     }
 
     /// Null vectors and the error bound at a converged root.
@@ -235,6 +350,25 @@ impl<'a> Condensed<'a> {
         })
     }
 
+    /// Whether an odd number of real roots lies beyond z = 1 (a diverged
+    /// static mode): `det T(1) < 0` (see the module doc).
+    pub fn divergent(&self) -> Result<bool> {
+        let (T, _) = self.t_and_derivative(c64::new(1.0, 0.0));
+        let Tr = Mat::<f64>::from_fn(T.nrows(), T.ncols(), |i, j| T[(i, j)].re);
+        let d = Tr.determinant();
+        if !d.is_finite() {
+            return Err(Error::Numerical {
+                what: format!(
+                    "non-finite det T(1) at {} m/s (a lattice pole at z = 1?)",
+                    self.coupling.speed
+                ),
+            });
+        }
+        Ok(d < 0.0)
+    }
+}
+
+impl Condensed<'_, ReducedAero> {
     /// The full-order root nearest the reduced root `root` (see the module
     /// doc), given the full lattice `full` in the same modal coordinates.
     pub fn full_root(&self, full: &HessenbergAero, root: &BranchRoot) -> Result<c64> {
@@ -287,23 +421,6 @@ impl<'a> Condensed<'a> {
             lam.im = 0.0;
         }
         Ok(lam)
-    }
-
-    /// Whether an odd number of real roots lies beyond z = 1 (a diverged
-    /// static mode): `det T(1) < 0` (see the module doc).
-    pub fn divergent(&self) -> Result<bool> {
-        let (T, _) = self.t_and_derivative(c64::new(1.0, 0.0));
-        let Tr = Mat::<f64>::from_fn(T.nrows(), T.ncols(), |i, j| T[(i, j)].re);
-        let d = Tr.determinant();
-        if !d.is_finite() {
-            return Err(Error::Numerical {
-                what: format!(
-                    "non-finite det T(1) at {} m/s (a lattice pole at z = 1?)",
-                    self.coupling.speed
-                ),
-            });
-        }
-        Ok(d < 0.0)
     }
 }
 

@@ -1,9 +1,10 @@
 //! Pipeline of the flutter sweep: case → component modes → system modes →
 //! lattice → Eq. (20) → sweep. Only plain data flows between the stages.
 
-use crate::aero::{AeroModel, DiscreteSystem, ModalSamples};
+use crate::aero::{AeroModel, DiscreteSystem, Lattice, ModalSamples};
 use crate::aeroelastic::{
-    self, AeroOperator, FastAero, Precomputed, Scheme, Solver, Structure, SweepResult, TrackParams,
+    self, AeroOperator, BalancedAero, Precomputed, Scheme, Solver, Structure, SweepResult,
+    TrackParams, WakeLayout, WakeStrip, wake_elimination::ExactAero,
 };
 use crate::case::Case;
 use crate::coupling::SystemModes;
@@ -66,7 +67,16 @@ pub fn sample_modes(
 }
 
 /// The lattice operator of Eqs. (14), (18) in system modal coordinates.
-pub fn aero_operator(d: &DiscreteSystem) -> AeroOperator {
+pub fn aero_operator(d: &DiscreteSystem, lattice: &Lattice) -> AeroOperator {
+    let strips = lattice
+        .strips
+        .iter()
+        .map(|st| WakeStrip {
+            wing: st.wing(),
+            first_wake: st.first_wake,
+            n_wake: st.n_wake,
+        })
+        .collect();
     AeroOperator {
         panel_length: d.dx,
         A: d.a.clone(),
@@ -75,6 +85,11 @@ pub fn aero_operator(d: &DiscreteSystem) -> AeroOperator {
         E_slope: d.e_slope.clone(),
         F_next: &d.w_vortex * &d.p2,
         F_prev: &d.w_vortex * &d.p1,
+        wake: Some(WakeLayout {
+            n_wing: lattice.n_wing(),
+            strips,
+            relaxation: lattice.wake_relaxation,
+        }),
     }
 }
 
@@ -86,13 +101,16 @@ pub struct AeroBasis {
     pub offsets: Vec<usize>,
     /// The full-order operator products in q.
     pub pre: Precomputed,
-    /// The balanced reduced lattice and the Hessenberg check in q (fast
-    /// path), if built.
-    pub rom: Option<FastAero>,
+    /// The balanced reduced lattice and the Hessenberg check in q
+    /// (`Solver::Reduced`), if built.
+    pub rom: Option<BalancedAero>,
+    /// The lattice with its wake eliminated in q (`Solver::Fast`), if built.
+    pub exact: Option<ExactAero>,
 }
 
 /// Build the lattice of `case` and its operator in component-mode
-/// coordinates; with `solver == Fast` also the reduced lattice.
+/// coordinates; with `solver == Fast` also the lattice with its wake
+/// eliminated, with `Reduced` the balanced reduced lattice.
 pub fn aero_basis(
     case: &Case,
     component_modes: &[PlateModes],
@@ -111,12 +129,21 @@ pub fn aero_basis(
     let identity = faer::Mat::<f64>::identity(n, n);
     let samples = sample_modes(&aero, component_modes, &offsets, &identity)?;
     let disc = aero.discrete_system(&samples)?;
-    let pre = Precomputed::new(&aero_operator(&disc))?;
+    let pre = Precomputed::new(&aero_operator(&disc, &aero.lattice))?;
     let rom = match solver {
-        Solver::Fast => Some(FastAero::new(&pre, aeroelastic::ROM_TOLERANCE)?),
-        Solver::Full => None,
+        Solver::Reduced => Some(BalancedAero::new(&pre, aeroelastic::ROM_TOLERANCE)?),
+        Solver::Fast | Solver::Full => None,
     };
-    Ok(AeroBasis { offsets, pre, rom })
+    let exact = match solver {
+        Solver::Fast => Some(ExactAero::new(&pre)?),
+        Solver::Reduced | Solver::Full => None,
+    };
+    Ok(AeroBasis {
+        offsets,
+        pre,
+        rom,
+        exact,
+    })
 }
 
 /// Everything a sweep needs for one configuration.
@@ -125,8 +152,10 @@ pub struct FlutterModel {
     pub structure: Structure,
     /// The full-order lattice products in the R system modes.
     pub pre: Precomputed,
-    /// The reduced lattice and its check in the R system modes (fast path).
-    pub rom: Option<FastAero>,
+    /// The reduced lattice and its check in the R system modes.
+    pub rom: Option<BalancedAero>,
+    /// The lattice with its wake eliminated in the R system modes.
+    pub exact: Option<ExactAero>,
 }
 
 /// The flutter model of a configuration from its system modes and the
@@ -146,6 +175,11 @@ pub fn flutter_model(case: &Case, system: &SystemModes, basis: &AeroBasis) -> Re
         .as_ref()
         .map(|r| r.project(&modal.Pi))
         .transpose()?;
+    let exact = basis
+        .exact
+        .as_ref()
+        .map(|x| x.project(&modal.Pi))
+        .transpose()?;
     Ok(FlutterModel {
         structure: Structure {
             omega: modal.omega,
@@ -153,6 +187,7 @@ pub fn flutter_model(case: &Case, system: &SystemModes, basis: &AeroBasis) -> Re
         },
         pre,
         rom,
+        exact,
     })
 }
 
@@ -171,9 +206,9 @@ pub fn sweep(
     sweep_model(&model, case.flow.density, speeds, scheme, progress)
 }
 
-/// The sweep of a built flutter model.
-/// The sweep of a built flutter model: fast when it holds a reduced
-/// lattice, full-order otherwise.
+/// The sweep of a built flutter model: exact fast path when it holds the
+/// eliminated lattice, reduced when it holds a reduced lattice, full-order
+/// otherwise.
 pub fn sweep_model(
     model: &FlutterModel,
     density: f64,
@@ -182,26 +217,17 @@ pub fn sweep_model(
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<SweepResult> {
     let params = TrackParams::default();
-    match &model.rom {
-        None => aeroelastic::sweep_full(
-            &model.pre,
-            &model.structure,
-            density,
-            speeds,
-            scheme,
-            &params,
-            progress,
-        ),
-        Some(rom) => aeroelastic::sweep_fast(
-            &model.pre,
-            rom,
-            &model.structure,
-            density,
-            speeds,
-            scheme,
-            &params,
-            progress,
-        ),
+    let (pre, st) = (&model.pre, &model.structure);
+    match (&model.exact, &model.rom) {
+        (Some(x), _) => {
+            aeroelastic::sweep_exact(pre, x, st, density, speeds, scheme, &params, progress)
+        }
+        (None, Some(rom)) => {
+            aeroelastic::sweep_reduced(pre, rom, st, density, speeds, scheme, &params, progress)
+        }
+        (None, None) => {
+            aeroelastic::sweep_full(pre, st, density, speeds, scheme, &params, progress)
+        }
     }
 }
 
@@ -362,9 +388,9 @@ mod tests {
         let system = crate::pipeline::system_modes(&case, &comps).unwrap();
         let basis = aero_basis(&case, &comps, Solver::Fast).unwrap();
         eprintln!(
-            "basis {:?}, rom order {}",
+            "basis {:?}, aero order {}",
             t.elapsed(),
-            basis.rom.as_ref().unwrap().order()
+            basis.exact.as_ref().unwrap().order()
         );
         let model = flutter_model(&case, &system, &basis).unwrap();
         let t = std::time::Instant::now();
@@ -376,7 +402,11 @@ mod tests {
             fast.divergence,
             fast.full_checks
         );
-        let full_model = FlutterModel { rom: None, ..model };
+        let full_model = FlutterModel {
+            rom: None,
+            exact: None,
+            ..model
+        };
         let t = std::time::Instant::now();
         let full = sweep_model(&full_model, 1.225, &speeds, Scheme::Exact, &|_| {}).unwrap();
         eprintln!("full {:?}: {:?}", t.elapsed(), full.flutter);
@@ -409,6 +439,9 @@ mod tests {
         let _ = aeroelastic::hessenberg::HessenbergAero::new(&basis.pre).unwrap();
         eprintln!("hessenberg {:?}", t.elapsed());
         let t = std::time::Instant::now();
+        let _ = ExactAero::new(&basis.pre).unwrap();
+        eprintln!("wake elimination {:?}", t.elapsed());
+        let t = std::time::Instant::now();
         let basis = aero_basis(&case, &comps, Solver::Fast).unwrap();
         eprintln!("basis {:?}", t.elapsed());
         let model = flutter_model(&case, &system, &basis).unwrap();
@@ -425,11 +458,11 @@ mod tests {
         }
     }
 
-    /// The fast-path flutter model of `case` (the probes' set-up).
-    fn fast_model(case: &Case) -> FlutterModel {
+    /// The flutter model of `case` for `solver` (the probes' set-up).
+    fn fast_model(case: &Case, solver: Solver) -> FlutterModel {
         let comps = crate::pipeline::component_modes(case).unwrap();
         let system = crate::pipeline::system_modes(case, &comps).unwrap();
-        let basis = aero_basis(case, &comps, Solver::Fast).unwrap();
+        let basis = aero_basis(case, &comps, solver).unwrap();
         flutter_model(case, &system, &basis).unwrap()
     }
 
@@ -437,7 +470,7 @@ mod tests {
     #[test]
     #[ignore]
     fn duke_eigensolver_share_probe() {
-        let model = fast_model(&Case::duke());
+        let model = fast_model(&Case::duke(), Solver::Reduced);
         let rom = model.rom.as_ref().unwrap();
         for (name, n) in [("full", 0), ("reduced", 1)] {
             let (mut tb, mut te) = (0.0, 0.0);
@@ -474,7 +507,7 @@ mod tests {
     fn theta_c_85_probe() {
         let case = crate::pipeline::case_with_value(&Case::duke(), "C.fold_angle", 85.0).unwrap();
         let speeds: Vec<f64> = case.speeds();
-        let model = fast_model(&case);
+        let model = fast_model(&case, Solver::Fast);
         let t = std::time::Instant::now();
         let fast = sweep_model(&model, 1.225, &speeds, Scheme::Exact, &|_| {}).unwrap();
         eprintln!(
