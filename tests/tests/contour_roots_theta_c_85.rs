@@ -23,7 +23,7 @@
 use faer::c64;
 use fw_core::aeroelastic::continuation::BranchSolver;
 use fw_core::aeroelastic::sweep::RootSource;
-use fw_core::aeroelastic::transfer::Condensed;
+use fw_core::aeroelastic::transfer::{Condensed, LatticeTransfer};
 use fw_core::aeroelastic::{ExactOrder, FullOrder, Scheme, Solver, structural_roots};
 use fw_core::case::Case;
 use fw_core::pipeline;

@@ -41,6 +41,12 @@ fn both(solver: Solver, overrides: &[(&str, &str)], speeds: &[f64]) -> (SweepRes
 }
 
 fn assert_agree(name: &str, fast: &SweepResult, full: &SweepResult, solver: &str, branch_tol: f64) {
+    assert_points_agree(name, fast, full, solver);
+    assert_branches_agree(name, fast, full, branch_tol);
+}
+
+/// Flutter points, divergence and critical speed.
+fn assert_points_agree(name: &str, fast: &SweepResult, full: &SweepResult, solver: &str) {
     assert_eq!(fast.solver, solver);
     assert_eq!(full.solver, "full");
     assert_eq!(
@@ -78,6 +84,10 @@ fn assert_agree(name: &str, fast: &SweepResult, full: &SweepResult, solver: &str
         }
         other => panic!("{name}: critical {other:?}"),
     }
+}
+
+/// Every branch root at every grid speed, relative.
+fn assert_branches_agree(name: &str, fast: &SweepResult, full: &SweepResult, branch_tol: f64) {
     let mut worst = (0.0f64, 0, 0.0);
     for (bf, bb) in fast.branches.iter().zip(&full.branches) {
         for k in 0..fast.speeds.len() {
@@ -139,4 +149,20 @@ fn fast_matches_full_large_fold_theta_b_85() {
     let speeds: Vec<f64> = (0..=35).map(|k| 5.0 + k as f64).collect();
     let (fast, full) = both(Solver::Fast, &[("B.fold_angle", "85.0")], &speeds);
     assert_agree("theta_B = 85", &fast, &full, "fast", 1e-8);
+}
+
+/// Fig. 15's last angle: a tracked branch (the second) is real and
+/// unstable from the first speed on, next to an untracked real root beyond
+/// z = 1, so the sign of det T(1) alone does not show the divergence. The
+/// flutter points, the divergence and the critical speed are compared; the
+/// branch roots are not: the first branch is a heavily damped real root
+/// among the wake's real lag roots, whose labelling on this 1 m/s grid
+/// differs between the paths from 17 m/s on (docs/sweep.md, "A caveat on
+/// heavily damped branches"; the roots themselves are the same).
+#[test]
+fn fast_matches_full_divergence_theta_c_85() {
+    let speeds: Vec<f64> = (0..=35).map(|k| 5.0 + k as f64).collect();
+    let (fast, full) = both(Solver::Fast, &[("C.fold_angle", "85.0")], &speeds);
+    assert!(fast.divergence.is_some());
+    assert_points_agree("theta_C = 85", &fast, &full, "fast");
 }

@@ -1,6 +1,6 @@
 //! The fast sweep: every branch continued speed by speed by Newton's method
-//! on the condensed reduced system ([`super::transfer`]) instead of all
-//! roots at every speed ([`super::sweep::sweep`]).
+//! on the condensed system ([`super::transfer`]; exact or reduced lattice)
+//! instead of all roots at every speed ([`super::sweep::sweep`]).
 //!
 //! Same branches, flutter/divergence refinement and output as the dense
 //! sweep. A continuation step predicts each branch root by the secant,
@@ -14,15 +14,19 @@
 //!    that distance of the prediction (two branches never share a root).
 //!
 //! Otherwise the step is halved (up to [`TrackParams::max_bisections`]);
-//! at the deepest level all roots of the dense reduced map are computed
-//! there and assigned nearest-first, the dense sweep's rule.
+//! at the deepest level the roots nearest the predictions are assigned
+//! nearest-first, the dense sweep's rule ([`BranchSolver::assign_near`]:
+//! all roots of the dense reduced map, or local contour searches on the
+//! exact lattice, [`assign_local`]).
 //!
-//! Divergence is found from the sign of `det T(1)` per grid speed, which
-//! counts the real roots beyond z = 1 of the whole coupled system (not only
-//! the tracked ones). Every flutter and divergence point gets an error
-//! estimate `|δλ| / |∂ Re λ/∂U|` from the reduced lattice's H∞ bound; a
-//! point whose estimate exceeds [`TrackParams::speed_tolerance`] is checked
-//! (and if needed refined) on the full-order model.
+//! Divergent at a speed: `det T(1) < 0` (an odd number of real roots beyond
+//! z = 1 of the whole coupled system, tracked or not) or a tracked branch
+//! root real and unstable. Every flutter and divergence point of the
+//! reduced lattice gets an error estimate `|δλ| / |∂ Re λ/∂U|` from the
+//! full-order root near it; a point whose estimate exceeds
+//! [`TrackParams::speed_tolerance`] is checked (and if needed refined) on
+//! the full-order model. On the exact lattice the points are the full-order
+//! ones already.
 
 use faer::c64;
 
@@ -68,9 +72,7 @@ pub trait BranchSolver: Sync {
         within: &[f64],
     ) -> Result<(Roots, Vec<usize>)> {
         let _ = within;
-        let roots = self.dense().roots_with_air(speed, air)?;
-        let pick = assign(pred, &roots)?;
-        Ok((roots, pick))
+        assign_dense(self.dense(), speed, air, pred)
     }
     /// The roots at `speed` with no air, among them the structural ones
     /// the branches start from.
@@ -79,6 +81,10 @@ pub trait BranchSolver: Sync {
     }
     /// The full-order root nearest a converged `root` at `speed`.
     fn full_root(&self, speed: f64, root: &BranchRoot) -> Result<c64>;
+    /// Whether the roots are the full-order ones already (no model error).
+    fn full_root_is_exact(&self) -> bool {
+        false
+    }
     /// Another root than `found` (and its conjugate) by deflated Newton
     /// from `guess`, if one converges without leaving the disc of `radius`
     /// [1/s] around the guess.
@@ -273,7 +279,7 @@ fn with_vectors(
 }
 
 /// The root of one branch at `speed` nearest `guess` by Newton, falling
-/// back to the dense reduced roots if Newton fails.
+/// back to the nearest root of [`BranchSolver::assign_near`] if Newton fails.
 fn root_near(
     solver: &dyn BranchSolver,
     speed: f64,
@@ -295,6 +301,19 @@ fn root_near(
             what: format!("Newton on a branch root at {speed} m/s, even from the dense root"),
             iterations: 0,
         })
+}
+
+/// All roots of `src` at `speed` (density scaled by `air`) assigned
+/// nearest-first to `pred`: the dense sweep's rule itself.
+pub(super) fn assign_dense(
+    src: &dyn RootSource,
+    speed: f64,
+    air: f64,
+    pred: &[c64],
+) -> Result<(Roots, Vec<usize>)> {
+    let roots = src.roots_with_air(speed, air)?;
+    let pick = assign(pred, &roots)?;
+    Ok((roots, pick))
 }
 
 /// The dense sweep's nearest-first assignment of the predictions `pred`
@@ -452,7 +471,15 @@ pub fn sweep_continued(
     let partner_speed = |u: f64, g: c64, f: c64, rad: f64| solver.partner(u, 1.0, g, f, rad);
     let mut slope = vec![c64::new(0.0, 0.0); nb];
     let mut history = vec![state.lam.clone()];
-    let mut first_divergent = if solver.divergent(u0)? { Some(0) } else { None };
+    // Divergent: det T(1) < 0 (an odd number of real roots beyond z = 1),
+    // or a tracked branch root real and unstable (with another real root
+    // beyond z = 1 the sign test alone misses it).
+    let tracked = |lam: &[c64]| lam.iter().any(|l| l.im == 0.0 && l.re > 0.0);
+    let mut first_divergent = if solver.divergent(u0)? || tracked(&state.lam) {
+        Some(0)
+    } else {
+        None
+    };
     progress(1);
     for k in 1..speeds.len() {
         let (s1, sl) = step(
@@ -471,7 +498,7 @@ pub fn sweep_continued(
         state = s1;
         slope = sl;
         history.push(state.lam.clone());
-        if first_divergent.is_none() && solver.divergent(speeds[k])? {
+        if first_divergent.is_none() && (solver.divergent(speeds[k])? || tracked(&state.lam)) {
             first_divergent = Some(k);
         }
         progress(1);
@@ -481,10 +508,30 @@ pub fn sweep_continued(
     })?;
     let mut divergence = divergence_point(speeds, first_divergent, params, &mut |u| {
         evals += 1;
-        solver.divergent(u)
+        if solver.divergent(u)? {
+            return Ok(true);
+        }
+        // The tracked roots at u, by Newton from the grid roots around it.
+        let k = speeds
+            .partition_point(|&v| v < u)
+            .clamp(1, speeds.len() - 1);
+        let w = (u - speeds[k - 1]) / (speeds[k] - speeds[k - 1]);
+        let guesses: Vec<c64> = history[k - 1]
+            .iter()
+            .zip(&history[k])
+            .map(|(a, b)| a + (b - a) * w)
+            .collect();
+        let roots: Vec<c64> = solver
+            .solve(u, 1.0, &guesses)?
+            .into_iter()
+            .flatten()
+            .map(|r| r.lambda)
+            .collect();
+        Ok(tracked(&roots))
     })?;
-    // Error estimates against the full-order roots (Rayleigh functional on
-    // the Hessenberg lattice); the dense full-order check only where the
+    // Error estimates against the full-order roots (the roots themselves on
+    // the exact lattice; the Rayleigh functional on the Hessenberg lattice
+    // for the reduced one); the dense full-order check only where the
     // estimate is not within the tolerance.
     let mut full_checks = 0;
     let h = 0.01;
@@ -513,7 +560,9 @@ pub fn sweep_continued(
             f.error_estimate = e;
         }
     }
-    if let Some(d) = divergence.as_mut() {
+    if let Some(d) = divergence.as_mut().filter(|_| !solver.full_root_is_exact()) {
+        // (On the full-order model itself the bisection is the dense
+        // path's, error estimate 0.)
         let u = d.speed;
         let est = if u > speeds[0] {
             let r = root_near(solver, u, c64::new(0.0, 0.0), &mut evals)?;

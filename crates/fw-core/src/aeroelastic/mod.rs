@@ -30,6 +30,8 @@ use faer::{Mat, c64};
 
 use crate::error::{Error, Result};
 
+use transfer::LatticeTransfer;
+
 pub mod continuation;
 pub mod delay_line;
 pub mod discretize;
@@ -395,21 +397,24 @@ impl continuation::BranchSolver for ExactOrder<'_> {
         if let Some(done) = continuation::assign_local(speed, pred, within, &disc)? {
             return Ok(done);
         }
-        let roots = sweep::RootSource::roots_with_air(&self.full, speed, air)?;
-        let pick = sweep::assign(pred, &roots)?;
-        Ok((roots, pick))
+        continuation::assign_dense(&self.full, speed, air, pred)
     }
 
     /// The roots are the full-order ones already.
     fn full_root(&self, _speed: f64, root: &transfer::BranchRoot) -> Result<c64> {
         Ok(root.lambda)
     }
+
+    fn full_root_is_exact(&self) -> bool {
+        true
+    }
 }
 
 /// The exact fast sweep: branches continued by Newton on the full-order
 /// lattice with its wake eliminated ([`wake_elimination`]), so every root
 /// is the full-order one to the Newton tolerance; the dense full-order
-/// solve (`pre`) only where the continuation cannot decide.
+/// solve (`pre`) only where the continuation's local searches cannot
+/// decide.
 #[allow(clippy::too_many_arguments)]
 pub fn sweep_exact(
     pre: &Precomputed,
@@ -421,41 +426,45 @@ pub fn sweep_exact(
     params: &TrackParams,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<SweepResult> {
-    check_sweep(structure, pre.panel_length, density, speeds)?;
-    faer::set_global_parallelism(faer::Par::Seq);
     let full = FullOrder {
         pre,
         structure,
         density,
         scheme,
     };
-    let fast = ExactOrder {
-        aero,
-        full: FullOrder {
-            pre,
-            structure,
-            density,
-            scheme,
-        },
-    };
-    let mut r = continuation::sweep_continued(
-        &fast,
-        &full,
-        speeds,
-        &structural_roots(structure),
-        params,
-        progress,
-    )?;
+    let fast = ExactOrder { aero, full };
+    let mut r = continued(&fast, &fast.full, speeds, params, progress)?;
     r.aero_order = aero.order();
     Ok(r)
 }
 
+/// The continuation sweep of `solver` against the full-order model `full`
+/// (input checks shared with the dense sweep).
+fn continued(
+    solver: &dyn continuation::BranchSolver,
+    full: &FullOrder<'_>,
+    speeds: &[f64],
+    params: &TrackParams,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<SweepResult> {
+    check_sweep(full.structure, full.pre.panel_length, full.density, speeds)?;
+    faer::set_global_parallelism(faer::Par::Seq);
+    continuation::sweep_continued(
+        solver,
+        full,
+        speeds,
+        &structural_roots(full.structure),
+        params,
+        progress,
+    )
+}
+
 /// The reduced sweep (`Solver::Reduced`): branches continued by Newton on
-/// the balanced reduced lattice `rom` condensed onto the structure
-/// ([`continuation`], [`transfer`]); every flutter and divergence point carries an error
-/// estimate from the reduction's H∞ bound and is checked (and if needed
-/// corrected) on the full-order model `pre` where that estimate exceeds the
-/// speed tolerance.
+/// the balanced reduced lattice condensed onto the structure
+/// ([`continuation`], [`transfer`]); every flutter and divergence point
+/// carries an error estimate against the full-order root near it and is
+/// checked (and if needed corrected) on the full-order model `pre` where
+/// that estimate exceeds the speed tolerance.
 #[allow(clippy::too_many_arguments)]
 pub fn sweep_reduced(
     pre: &Precomputed,
@@ -467,8 +476,6 @@ pub fn sweep_reduced(
     params: &TrackParams,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<SweepResult> {
-    check_sweep(structure, pre.panel_length, density, speeds)?;
-    faer::set_global_parallelism(faer::Par::Seq);
     let rom = &fast_aero.reduced;
     let fast = ReducedOrder {
         rom,
@@ -483,14 +490,7 @@ pub fn sweep_reduced(
         density,
         scheme,
     };
-    let mut r = continuation::sweep_continued(
-        &fast,
-        &full,
-        speeds,
-        &structural_roots(structure),
-        params,
-        progress,
-    )?;
+    let mut r = continued(&fast, &full, speeds, params, progress)?;
     r.aero_order = rom.order();
     r.solver = "reduced".into();
     Ok(r)

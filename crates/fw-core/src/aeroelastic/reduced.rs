@@ -45,6 +45,7 @@ use super::delay_line::RowSparse;
 use super::discretize::Scheme;
 use super::state_space::{Precomputed, StructuralBlocks, Structure, modal_pair};
 use super::to_complex;
+use super::transfer::LatticeTransfer;
 
 /// The reduced aerodynamic model (speed independent).
 #[derive(Debug, Clone)]
@@ -535,27 +536,6 @@ impl ReducedAero {
     /// Order r of the kept model.
     pub fn order(&self) -> usize {
         self.Mr.nrows()
-    }
-
-    /// The structural blocks of the reduced coupled map at `speed` [m/s]
-    /// and `density` [kg/m³] (shared by [`Self::transition`] and the
-    /// Newton solver of [`super::transfer`]).
-    pub fn coupling(
-        &self,
-        structure: &Structure,
-        speed: f64,
-        density: f64,
-        scheme: Scheme,
-    ) -> Result<Coupling> {
-        coupling(
-            &self.D0,
-            &self.D1,
-            self.panel_length,
-            structure,
-            speed,
-            density,
-            scheme,
-        )
     }
 
     /// The one-step map (r + 2R square) of the reduced coupled system,

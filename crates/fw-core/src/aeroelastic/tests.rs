@@ -3,6 +3,7 @@
 use faer::{Mat, c64};
 
 use super::sweep::RootSource;
+use super::transfer::LatticeTransfer;
 use super::*;
 
 /// A small, well-conditioned synthetic lattice operator (n vortices, R modes).

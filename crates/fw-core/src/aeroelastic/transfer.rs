@@ -45,8 +45,10 @@ use faer::{Mat, c64};
 
 use crate::error::{Error, Result};
 
+use super::discretize::Scheme;
 use super::hessenberg::HessenbergAero;
-use super::reduced::{Coupling, ReducedAero};
+use super::reduced::{Coupling, ReducedAero, coupling};
+use super::state_space::Structure;
 use super::to_complex;
 
 /// Newton iterations allowed for one root.
@@ -78,6 +80,23 @@ pub trait LatticeTransfer: Sync {
     /// polynomial rather than on det T, the pole sum `Σ_k 1/(z − p_k)` of
     /// the lattice's own one-step map (see [`Condensed::newton_deflated`]).
     fn transfer(&self, z: c64) -> (Mat<c64>, Mat<c64>, Option<c64>);
+
+    /// The feed-through `D₀ = F_g B_in`, `D₁ = F₊ B_in` (R × 2R) and the
+    /// element size Δx [m].
+    fn feedthrough(&self) -> (&Mat<f64>, &Mat<f64>, f64);
+
+    /// The structural blocks of the coupled map at `speed` [m/s] and
+    /// `density` [kg/m³] ([`super::reduced::coupling`]).
+    fn coupling(
+        &self,
+        structure: &Structure,
+        speed: f64,
+        density: f64,
+        scheme: Scheme,
+    ) -> Result<Coupling> {
+        let (D0, D1, dx) = self.feedthrough();
+        coupling(D0, D1, dx, structure, speed, density, scheme)
+    }
 }
 
 impl LatticeTransfer for ReducedAero {
@@ -98,6 +117,10 @@ impl LatticeTransfer for ReducedAero {
         let G = Mat::<c64>::from_fn(R, 2 * R, |i, j| g[(i + R * j, 0)]);
         let Gd = Mat::<c64>::from_fn(R, 2 * R, |i, j| g[(i + R * j, 1)]);
         (G, Gd, Some(pole_sum))
+    }
+
+    fn feedthrough(&self) -> (&Mat<f64>, &Mat<f64>, f64) {
+        (&self.D0, &self.D1, self.panel_length)
     }
 }
 

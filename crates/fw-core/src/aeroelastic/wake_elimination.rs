@@ -42,9 +42,7 @@ use faer::{Mat, c64};
 
 use crate::error::{Error, Result};
 
-use super::discretize::Scheme;
-use super::reduced::{Coupling, coupling};
-use super::state_space::{Precomputed, Structure, WakeLayout, modal_pair};
+use super::state_space::{Precomputed, WakeLayout, modal_pair};
 use super::to_complex;
 use super::transfer::LatticeTransfer;
 
@@ -275,26 +273,6 @@ impl ExactAero {
         self.n_wing + self.n_wake
     }
 
-    /// The structural blocks of the coupled map at `speed` [m/s] and
-    /// `density` [kg/m³] (see [`super::reduced::coupling`]).
-    pub fn coupling(
-        &self,
-        structure: &Structure,
-        speed: f64,
-        density: f64,
-        scheme: Scheme,
-    ) -> Result<Coupling> {
-        coupling(
-            &self.D0,
-            &self.D1,
-            self.panel_length,
-            structure,
-            speed,
-            density,
-            scheme,
-        )
-    }
-
     /// `H(z)` and `dH/dz` (R × 2R, module doc).
     fn full_transfer(&self, z: c64) -> (Mat<c64>, Mat<c64>) {
         let ns = self.strips.len();
@@ -380,6 +358,10 @@ impl LatticeTransfer for ExactAero {
             }
         }
         (H, Hd, None)
+    }
+
+    fn feedthrough(&self) -> (&Mat<f64>, &Mat<f64>, f64) {
+        (&self.D0, &self.D1, self.panel_length)
     }
 }
 
