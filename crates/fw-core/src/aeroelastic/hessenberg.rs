@@ -1,4 +1,4 @@
-//! The full-order lattice transfer function in Hessenberg form: the fast
+//! The full-order lattice transfer function in Hessenberg form: the reduced
 //! path's exact check of its own flutter and divergence points.
 //!
 //! With `M_a = Q H Qᵀ` (orthogonal Q, upper Hessenberg H, computed once per

@@ -236,11 +236,11 @@ pub fn sweep_full(
     Ok(r)
 }
 
-/// Eigenvalues of the reduced one-step map (the fast path, see [`reduced`]).
+/// Eigenvalues of the reduced one-step map (the reduced path, see [`reduced`]).
 pub struct ReducedOrder<'a> {
     /// The reduced aerodynamics.
     pub rom: &'a reduced::ReducedAero,
-    /// The full-order lattice in Hessenberg form (checks of the fast path).
+    /// The full-order lattice in Hessenberg form (checks of the reduced path).
     pub full: &'a hessenberg::HessenbergAero,
     /// The structural model.
     pub structure: &'a Structure,

@@ -1,4 +1,4 @@
-//! The fast path: a balanced reduced-order model of the lattice, built once
+//! The reduced path (`Solver::Reduced`): a balanced reduced-order model of the lattice, built once
 //! per geometry, so that each airspeed costs an eigenproblem of size r + 2R
 //! instead of n_Γ + 2R.
 //!

@@ -126,7 +126,7 @@ impl LatticeTransfer for ReducedAero {
 
 /// The condensed system at one speed: T(z) and T'(z).
 pub struct Condensed<'a, L: ?Sized = ReducedAero> {
-    rom: &'a L,
+    lattice: &'a L,
     /// The structural blocks at this speed.
     pub coupling: Coupling,
     Kc: Mat<c64>,
@@ -135,9 +135,9 @@ pub struct Condensed<'a, L: ?Sized = ReducedAero> {
 
 impl<'a, L: LatticeTransfer + ?Sized> Condensed<'a, L> {
     /// Wrap the structural blocks of one speed.
-    pub fn new(rom: &'a L, coupling: Coupling) -> Self {
+    pub fn new(lattice: &'a L, coupling: Coupling) -> Self {
         Condensed {
-            rom,
+            lattice,
             Kc: to_complex(&coupling.K),
             Xc: to_complex(&coupling.Xx),
             coupling,
@@ -152,7 +152,7 @@ impl<'a, L: LatticeTransfer + ?Sized> Condensed<'a, L> {
 
     /// `T(z)`, `dT/dz` and the lattice's pole sum if it has one.
     fn t_parts(&self, z: c64) -> (Mat<c64>, Mat<c64>, Option<c64>) {
-        let (mut G, mut Gd, pole_sum) = self.rom.transfer(z);
+        let (mut G, mut Gd, pole_sum) = self.lattice.transfer(z);
         let su = &self.coupling.su;
         for j in 0..G.ncols() {
             for i in 0..G.nrows() {
@@ -182,9 +182,11 @@ impl<'a, L: LatticeTransfer + ?Sized> Condensed<'a, L> {
     /// eigenvalues μ inside are those of `U_kᴴ A₁ W_k Σ_k⁻¹` from the rank-k
     /// SVD `A₀ = U Σ Wᴴ`; each is then polished by Newton. T⁻¹ is analytic
     /// at the lattice's own poles (rank-one residues of T), so only coupled
-    /// roots are found — those a dense solve of the same map would give
-    /// there. `None` if the disc holds as many roots as T has rows (too
-    /// many to separate with A₀, A₁).
+    /// roots are found — those a dense solve of the same map gives there,
+    /// except roots coupled to the structure only at the rounding level
+    /// (the wake's last-element clusters), whose moments fall below the
+    /// rank tolerance. `None` if the disc holds as many roots as T has
+    /// rows (too many to separate with A₀, A₁).
     pub fn roots_in_disc(&self, center: c64, radius: f64) -> Result<Option<Vec<c64>>> {
         let n = self.Xc.nrows();
         let dt = self.coupling.dt;
@@ -408,7 +410,7 @@ impl Condensed<'_, ReducedAero> {
         for _ in 0..8 {
             let z = (lam * dt).exp();
             let (T, Td) = self.t_and_derivative(z);
-            let rom = self.rom;
+            let rom = self.lattice;
             let w: Vec<c64> = rom
                 .poles
                 .iter()

@@ -173,24 +173,19 @@ impl ExactAero {
         let lu = Kww.partial_piv_lu();
         let mut J = op.A.submatrix(0, m, m, nw).to_owned();
         lu.solve_in_place(J.as_mut());
-        let mut X = Mat::<f64>::from_fn(m, 2 * R, |i, j| {
+        // [E_v, E_s] on the wing rows: the inputs u = (ν̇, Uν).
+        let E = Mat::<f64>::from_fn(m, 2 * R, |i, j| {
             if j < R {
                 op.E_velocity[(i, j)]
             } else {
                 op.E_slope[(i, j - R)]
             }
         });
+        let mut X = E.clone();
         lu.solve_in_place(X.as_mut());
         let finite =
             |M: &Mat<f64>| (0..M.ncols()).all(|j| (0..M.nrows()).all(|i| M[(i, j)].is_finite()));
-        let resid = &Kww * &X
-            - Mat::<f64>::from_fn(m, 2 * R, |i, j| {
-                if j < R {
-                    op.E_velocity[(i, j)]
-                } else {
-                    op.E_slope[(i, j - R)]
-                }
-            });
+        let resid = &Kww * &X - &E;
         if !(finite(&J) && finite(&X))
             || resid.norm_l2() > 1e-8 * (Kww.norm_l2() * X.norm_l2()).max(f64::MIN_POSITIVE)
         {
