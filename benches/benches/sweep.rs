@@ -1,7 +1,7 @@
 //! The eigen-sweep of the duke case (Eqs. 19–20), issue 7's speed targets:
 //!
 //! - `duke_one_speed`: the roots at 20 m/s four ways — the dense
-//!   full-order eigenproblem (n_Γ + 2R = 987, what the paper solves per
+//!   full-order eigenproblem (n_Γ + 2R = 971, what the paper solves per
 //!   speed), the dense reduced one (r + 2R), and Newton on the condensed
 //!   2R × 2R system for the R branch roots, with the exact lattice transfer
 //!   function (wake eliminated: the fast path's per-speed work) and with
