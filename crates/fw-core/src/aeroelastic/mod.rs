@@ -264,6 +264,15 @@ impl sweep::RootSource for ReducedOrder<'_> {
     }
 }
 
+impl ReducedOrder<'_> {
+    fn condensed(&self, speed: f64, air: f64) -> Result<transfer::Condensed<'_>> {
+        let c = self
+            .rom
+            .coupling(self.structure, speed, air * self.density, self.scheme)?;
+        Ok(transfer::Condensed::new(self.rom, c))
+    }
+}
+
 impl continuation::BranchSolver for ReducedOrder<'_> {
     fn solve(
         &self,
@@ -271,19 +280,11 @@ impl continuation::BranchSolver for ReducedOrder<'_> {
         air: f64,
         guesses: &[c64],
     ) -> Result<Vec<Option<transfer::BranchRoot>>> {
-        use rayon::prelude::*;
-        let c = self
-            .rom
-            .coupling(self.structure, speed, air * self.density, self.scheme)?;
-        let t = transfer::Condensed::new(self.rom, c);
-        guesses.par_iter().map(|&g| t.newton(g)).collect()
+        self.condensed(speed, air)?.newton_all(guesses)
     }
 
     fn divergent(&self, speed: f64) -> Result<bool> {
-        let c = self
-            .rom
-            .coupling(self.structure, speed, self.density, self.scheme)?;
-        transfer::Condensed::new(self.rom, c).divergent()
+        self.condensed(speed, 1.0)?.divergent()
     }
 
     fn dense(&self) -> &dyn sweep::RootSource {
@@ -298,19 +299,11 @@ impl continuation::BranchSolver for ReducedOrder<'_> {
         found: c64,
         radius: f64,
     ) -> Result<Option<c64>> {
-        let c = self
-            .rom
-            .coupling(self.structure, speed, air * self.density, self.scheme)?;
-        Ok(transfer::Condensed::new(self.rom, c)
-            .newton_deflated(guess, &[found], radius)?
-            .map(|r| r.lambda))
+        self.condensed(speed, air)?.partner(guess, found, radius)
     }
 
     fn full_root(&self, speed: f64, root: &transfer::BranchRoot) -> Result<c64> {
-        let c = self
-            .rom
-            .coupling(self.structure, speed, self.density, self.scheme)?;
-        transfer::Condensed::new(self.rom, c).full_root(self.full, root)
+        self.condensed(speed, 1.0)?.full_root(self.full, root)
     }
 }
 
@@ -345,9 +338,7 @@ impl continuation::BranchSolver for ExactOrder<'_> {
         air: f64,
         guesses: &[c64],
     ) -> Result<Vec<Option<transfer::BranchRoot>>> {
-        use rayon::prelude::*;
-        let t = self.condensed(speed, air)?;
-        guesses.par_iter().map(|&g| t.newton(g)).collect()
+        self.condensed(speed, air)?.newton_all(guesses)
     }
 
     fn divergent(&self, speed: f64) -> Result<bool> {
@@ -376,10 +367,7 @@ impl continuation::BranchSolver for ExactOrder<'_> {
         found: c64,
         radius: f64,
     ) -> Result<Option<c64>> {
-        Ok(self
-            .condensed(speed, air)?
-            .newton_deflated(guess, &[found], radius)?
-            .map(|r| r.lambda))
+        self.condensed(speed, air)?.partner(guess, found, radius)
     }
 
     /// Local contour searches around the predictions

@@ -265,6 +265,20 @@ impl<'a, L: LatticeTransfer + ?Sized> Condensed<'a, L> {
         self.newton_deflated(guess, &[], 10.0 * (guess.norm() + 1.0))
     }
 
+    /// Newton from each guess, in parallel over the guesses (rayon).
+    pub fn newton_all(&self, guesses: &[c64]) -> Result<Vec<Option<BranchRoot>>> {
+        use rayon::prelude::*;
+        guesses.par_iter().map(|&g| self.newton(g)).collect()
+    }
+
+    /// A root other than `found` (and its conjugate) by deflated Newton
+    /// from `guess`, within `radius` [1/s] of it.
+    pub fn partner(&self, guess: c64, found: c64, radius: f64) -> Result<Option<c64>> {
+        Ok(self
+            .newton_deflated(guess, &[found], radius)?
+            .map(|r| r.lambda))
+    }
+
     /// Newton on `det T / Π_j (λ − λ_j)` (or `det(zI − S) / Π_j (λ − λ_j)`,
     /// see [`Self::log_derivative`]):
     /// a root other than the known roots `deflate` (each with its conjugate
