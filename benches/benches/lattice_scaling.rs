@@ -2,29 +2,26 @@
 //! lattice refined in Δx by 1×, 2× and 4× (wake lengths kept in metres, so
 //! the wake panel counts double with each refinement; spanwise strips
 //! unchanged). Prints a markdown table: lattice size, per-geometry set-up
-//! (lattice and A⁻¹B; the wake elimination of the fast path; the reduction
-//! and Hessenberg form of the reduced path, with its order r), the fast and
-//! the reduced sweep and their cost per speed, and one dense full-order
-//! eigen-solve (the per-speed cost of the reference path).
+//! (lattice and A⁻¹B; the wake elimination of the fast path), the fast
+//! sweep and its cost per speed, and one dense full-order eigen-solve (the
+//! per-speed cost of the reference path).
 //!
-//! Run: `cargo bench --bench lattice_scaling` (≈ 5 min; the 4× set-up
+//! Run: `cargo bench --bench lattice_scaling` (≈ 2 min; the 4× set-up
 //! dominates). Plain timing, not criterion: each configuration is built
 //! once; the sweep is timed as the best of three.
 
 use std::time::Instant;
 
-use fw_core::aeroelastic::sweep::RootSource;
-use fw_core::aeroelastic::wake_elimination::ExactAero;
-use fw_core::aeroelastic::{BalancedAero, FullOrder, ROM_TOLERANCE, Scheme, Solver};
+use fw_core::aero::LatticeTransfer;
+use fw_core::aeroelastic::{FullOrder, RootSource, Scheme, Solver};
 use fw_core::case::Case;
 use fw_core::pipeline;
 
 fn main() {
-    faer::set_global_parallelism(faer::Par::Seq);
     println!(
-        "| Δx refinement | n_Γ | lattice + A⁻¹B | wake elimination | fast sweep, 141 speeds | per speed | reduction (r) | Hessenberg | reduced sweep | per speed | one full-order eigen-solve |"
+        "| Δx refinement | n_Γ | lattice + A⁻¹B | wake elimination | fast sweep, 141 speeds | per speed | one full-order eigen-solve |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|");
     for f in [1usize, 2, 4] {
         let base = Case::duke();
         let mut ov = vec![(
@@ -45,16 +42,7 @@ fn main() {
         let mut basis = pipeline::aero_basis(&case, &comps, Solver::Full).unwrap();
         let t_lattice = t.elapsed().as_secs_f64();
         let t = Instant::now();
-        let red =
-            fw_core::aeroelastic::reduced::ReducedAero::new(&basis.pre, ROM_TOLERANCE, usize::MAX)
-                .unwrap();
-        let t_red = t.elapsed().as_secs_f64();
-        let t = Instant::now();
-        let hess = fw_core::aeroelastic::hessenberg::HessenbergAero::new(&basis.pre).unwrap();
-        let t_hess = t.elapsed().as_secs_f64();
-        let r = red.order();
-        let t = Instant::now();
-        let exact = ExactAero::new(&basis.pre).unwrap();
+        let exact = LatticeTransfer::new(&basis.lattice).unwrap();
         let t_exact = t.elapsed().as_secs_f64();
         let speeds = case.speeds();
         let best_of_three = |basis: &pipeline::AeroBasis| {
@@ -76,16 +64,10 @@ fn main() {
             }
             (best, crit, model)
         };
-        basis.exact = Some(exact);
+        basis.transfer = Some(exact);
         let (best, crit, model) = best_of_three(&basis);
-        basis.exact = None;
-        basis.rom = Some(BalancedAero {
-            reduced: red,
-            full: hess,
-        });
-        let (best_red, crit_red, _) = best_of_three(&basis);
         let full = FullOrder {
-            pre: &model.pre,
+            lattice: &model.lattice,
             structure: &model.structure,
             density: case.flow.density,
             scheme: Scheme::Exact,
@@ -95,12 +77,11 @@ fn main() {
         let t_full = t.elapsed().as_secs_f64();
         let per = |t: f64| 1e3 * t / speeds.len() as f64;
         println!(
-            "| {f}× | {} | {t_lattice:.2} s | {:.3} s | {best:.3} s | {:.2} ms | {t_red:.2} s ({r}) | {t_hess:.2} s | {best_red:.3} s | {:.2} ms | {t_full:.2} s |",
-            model.pre.n_gamma(),
+            "| {f}× | {} | {t_lattice:.2} s | {:.3} s | {best:.3} s | {:.2} ms | {t_full:.2} s |",
+            model.lattice.n_gamma(),
             t_exact,
             per(best),
-            per(best_red)
         );
-        eprintln!("  {f}×: critical fast {crit:?}, reduced {crit_red:?}");
+        eprintln!("  {f}×: critical {crit:?}");
     }
 }

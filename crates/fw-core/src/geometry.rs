@@ -30,33 +30,20 @@
 //! θ_B = 0 and differ by l_B (1 − cos θ_B) tan β0 (2.4 cm for the duke case at
 //! θ_B = 30°) otherwise.
 
+use nalgebra::{Matrix3, Rotation3, Vector3};
+
 use crate::case::Case;
 
-/// A point or vector in 3-D [m].
-pub type Vec3 = [f64; 3];
+/// A point or vector in 3-D [m] (nalgebra; `[x, y, z]` arrays convert with
+/// `Vec3::from` / `.into()`).
+pub type Vec3 = Vector3<f64>;
 
-/// Rotation about the streamwise x-axis by θ [rad], Eqs. (1)–(2).
-pub fn rotation_x(theta: f64) -> [[f64; 3]; 3] {
+/// Rotation about the streamwise x-axis by θ [rad], Eqs. (1)–(2):
+/// `R_x(θ) = [[1, 0, 0], [0, cos θ, −sin θ], [0, sin θ, cos θ]]`, its
+/// entries written out (exactly orthogonal to rounding, no Rodrigues sum).
+pub fn rotation_x(theta: f64) -> Rotation3<f64> {
     let (s, c) = theta.sin_cos();
-    [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]
-}
-
-/// Matrix–vector product R v.
-pub fn mat_vec(r: &[[f64; 3]; 3], v: Vec3) -> Vec3 {
-    [
-        r[0][0] * v[0] + r[0][1] * v[1] + r[0][2] * v[2],
-        r[1][0] * v[0] + r[1][1] * v[1] + r[1][2] * v[2],
-        r[2][0] * v[0] + r[2][1] * v[1] + r[2][2] * v[2],
-    ]
-}
-
-/// Transposed product Rᵀ v.
-pub fn mat_t_vec(r: &[[f64; 3]; 3], v: Vec3) -> Vec3 {
-    [
-        r[0][0] * v[0] + r[1][0] * v[1] + r[2][0] * v[2],
-        r[0][1] * v[0] + r[1][1] * v[1] + r[2][1] * v[2],
-        r[0][2] * v[0] + r[1][2] * v[1] + r[2][2] * v[2],
-    ]
+    Rotation3::from_matrix_unchecked(Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c))
 }
 
 /// The placed planform of one component.
@@ -79,7 +66,7 @@ pub struct ComponentGeometry {
     /// Global position of the component origin (inboard leading edge) [m].
     pub origin: Vec3,
     /// Rotation component frame → global frame, R_x(θ).
-    pub rotation: [[f64; 3]; 3],
+    pub rotation: Rotation3<f64>,
 }
 
 impl ComponentGeometry {
@@ -103,34 +90,26 @@ impl ComponentGeometry {
         0.5 * (self.root_chord + self.tip_chord) * self.span
     }
 
-    /// Global coordinates of the component point (ζ, η, ξ) [m].
-    pub fn to_global(&self, local: Vec3) -> Vec3 {
-        let r = mat_vec(&self.rotation, local);
-        [
-            self.origin[0] + r[0],
-            self.origin[1] + r[1],
-            self.origin[2] + r[2],
-        ]
+    /// Global coordinates of the component point (ζ, η, ξ) [m]:
+    /// `o_k + R_x(θ_k) {ζ η ξ}ᵀ` (Eq. 1).
+    pub fn to_global(&self, local: impl Into<Vec3>) -> Vec3 {
+        self.origin + self.rotation * local.into()
     }
 
-    /// Component coordinates (ζ, η, ξ) of a global point [m].
-    pub fn to_local(&self, global: Vec3) -> Vec3 {
-        let d = [
-            global[0] - self.origin[0],
-            global[1] - self.origin[1],
-            global[2] - self.origin[2],
-        ];
-        mat_t_vec(&self.rotation, d)
+    /// Component coordinates (ζ, η, ξ) of a global point [m]:
+    /// `R_x(θ_k)ᵀ (x − o_k)`.
+    pub fn to_local(&self, global: impl Into<Vec3>) -> Vec3 {
+        self.rotation.inverse() * (global.into() - self.origin)
     }
 
     /// Global direction of a component-frame vector.
-    pub fn direction_to_global(&self, local: Vec3) -> Vec3 {
-        mat_vec(&self.rotation, local)
+    pub fn direction_to_global(&self, local: impl Into<Vec3>) -> Vec3 {
+        self.rotation * local.into()
     }
 
     /// Unit normal ξ of the component plane in the global frame.
     pub fn normal(&self) -> Vec3 {
-        mat_vec(&self.rotation, [0.0, 0.0, 1.0])
+        self.rotation * Vec3::z()
     }
 
     /// The four planform corners in the component frame (ζ, η), in order
@@ -196,7 +175,7 @@ impl Geometry {
         let mut hinges = Vec::new();
         for (i, c) in case.components.iter().enumerate() {
             let origin = match components.last() {
-                None => [0.0; 3],
+                None => Vec3::zeros(),
                 Some(prev) => prev.outboard_leading_edge(),
             };
             let g = ComponentGeometry {
@@ -227,7 +206,7 @@ impl Geometry {
                     outboard: i,
                     stiffness: h.stiffness,
                     points,
-                    axis: [1.0, 0.0, 0.0],
+                    axis: Vec3::x(),
                 });
             }
             components.push(g);
@@ -245,8 +224,8 @@ impl Geometry {
 mod tests {
     use super::*;
 
-    fn close(a: Vec3, b: Vec3, tol: f64) -> bool {
-        (0..3).all(|k| (a[k] - b[k]).abs() <= tol)
+    fn close(a: Vec3, b: impl Into<Vec3>, tol: f64) -> bool {
+        (a - b.into()).amax() <= tol
     }
 
     #[test]
@@ -300,7 +279,7 @@ mod tests {
     fn local_global_round_trip_and_normal() {
         let g = Geometry::from_case(&Case::duke());
         let b = &g.components[1];
-        let p = [0.05, 0.07, 0.01];
+        let p = Vec3::new(0.05, 0.07, 0.01);
         let back = b.to_local(b.to_global(p));
         assert!(close(back, p, 1e-14));
         let n = b.normal();

@@ -26,6 +26,7 @@ pub mod case;
 pub mod coupling;
 pub mod error;
 pub mod geometry;
+mod keyword;
 pub mod pipeline;
 pub mod report;
 pub mod structure;

@@ -3,6 +3,7 @@
 //! geometry and matrices as numpy arrays.
 
 use fw_core::aero::{AeroModel, AeroReport};
+use fw_core::geometry::Vec3;
 use fw_core::pipeline;
 use numpy::Complex64;
 use numpy::ndarray::{Array1, Array2, Array3};
@@ -119,9 +120,9 @@ pub struct PyLattice {
 
 fn points<'py>(
     py: Python<'py>,
-    p: impl ExactSizeIterator<Item = [f64; 3]>,
+    p: impl ExactSizeIterator<Item = Vec3>,
 ) -> Bound<'py, PyArray2<f64>> {
-    let v: Vec<[f64; 3]> = p.collect();
+    let v: Vec<Vec3> = p.collect();
     Array2::from_shape_fn((v.len(), 3), |(i, k)| v[i][k]).into_pyarray(py)
 }
 

@@ -3,8 +3,8 @@
 
 use std::sync::Arc;
 
-use fw_core::coupling::{SystemModes, mode_shape_3d};
-use fw_core::geometry::Geometry;
+use fw_core::case::Case;
+use fw_core::coupling::SystemModes;
 use fw_core::pipeline;
 use fw_core::report::ModesReport;
 use fw_core::structure::PlateModes;
@@ -119,7 +119,7 @@ impl PyComponentModes {
 pub struct PySystemModes {
     system: Arc<SystemModes>,
     components: Vec<Arc<PlateModes>>,
-    geometry: Arc<Geometry>,
+    case: Arc<Case>,
     retained: usize,
 }
 
@@ -157,15 +157,15 @@ impl PySystemModes {
     /// (ζ, η) [m], `elements` (m, 4), `normal` (3,), `w` (n,) normal
     /// deflection [m/√kg], `displacement` (n, 3) = w·normal.
     fn shape<'py>(&self, py: Python<'py>, mode: usize) -> PyResult<Vec<Bound<'py, PyDict>>> {
-        let (sys, comps, geo) = (
+        let (sys, comps, case) = (
             self.system.clone(),
             self.components.clone(),
-            self.geometry.clone(),
+            self.case.clone(),
         );
         let shape = py
             .detach(move || {
                 let plates: Vec<PlateModes> = comps.iter().map(|c| (**c).clone()).collect();
-                mode_shape_3d(&geo, &plates, &sys, mode)
+                pipeline::mode_shape(&case, &plates, &sys, mode)
             })
             .py_err()?;
         let mut out = Vec::new();
@@ -186,7 +186,7 @@ impl PySystemModes {
                 Array2::from_shape_fn((c.elements.len(), 4), |(i, k)| c.elements[i][k] as u64)
                     .into_pyarray(py),
             )?;
-            d.set_item("normal", c.normal.to_vec().into_pyarray(py))?;
+            d.set_item("normal", c.normal.as_slice().to_vec().into_pyarray(py))?;
             d.set_item("w", c.w.clone().into_pyarray(py))?;
             d.set_item(
                 "displacement",
@@ -256,7 +256,7 @@ pub fn modes(py: Python<'_>, case: PyCase) -> PyResult<PyModesResult> {
                 retained: report.system.as_ref().map_or(0, |r| r.retained),
                 system: Arc::new(s),
                 components: comps.clone(),
-                geometry: Arc::new(Geometry::from_case(&case.inner)),
+                case: Arc::new(case.inner.clone()),
             },
         )?),
         None => None,
@@ -269,7 +269,7 @@ pub fn modes(py: Python<'_>, case: PyCase) -> PyResult<PyModesResult> {
                 py,
                 PyComponentModes {
                     name: r.name.clone(),
-                    support: format!("{:?}", r.support).to_lowercase(),
+                    support: r.support.to_string(),
                     modes: m,
                 },
             )

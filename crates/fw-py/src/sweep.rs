@@ -1,7 +1,7 @@
 //! `foldwing_rs.sweep` and `foldwing_rs.state_space` (Eqs. 19–20).
 
-use fw_core::aeroelastic::{Pencil, Scheme, Solver, SweepResult};
-use fw_core::case::speed_grid;
+use fw_core::aeroelastic::{Pencil, Scheme, Solver};
+use fw_core::report::SweepResult;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
@@ -11,26 +11,6 @@ use pyo3::types::PyDict;
 use crate::case::PyCase;
 use crate::convert::to_dict;
 use crate::errors::IntoPy;
-
-fn parse_scheme(s: &str) -> PyResult<Scheme> {
-    match s {
-        "exact" => Ok(Scheme::Exact),
-        "trapezoidal" => Ok(Scheme::Trapezoidal),
-        other => Err(PyValueError::new_err(format!(
-            "scheme: expected \"exact\" or \"trapezoidal\", got {other:?}"
-        ))),
-    }
-}
-
-fn parse_solver(s: &str) -> PyResult<Solver> {
-    match s {
-        "fast" => Ok(Solver::Fast),
-        "full" => Ok(Solver::Full),
-        other => Err(PyValueError::new_err(format!(
-            "solver: expected \"fast\" or \"full\", got {other:?}"
-        ))),
-    }
-}
 
 /// Result of `sweep(case, speeds)`: per tracked branch the damping Re λ
 /// [1/s] and frequency [Hz] at every speed [m/s]; flutter and divergence.
@@ -97,7 +77,7 @@ impl PySweepResult {
             self.inner
                 .critical
                 .as_ref()
-                .map(|c| (c.kind.clone(), c.speed))
+                .map(|c| (c.kind.as_str(), c.speed))
         )
     }
 }
@@ -117,15 +97,12 @@ pub fn sweep(
     solver: &str,
     scheme: &str,
 ) -> PyResult<PySweepResult> {
-    let scheme = parse_scheme(scheme)?;
-    let solver = parse_solver(solver)?;
+    let scheme: Scheme = scheme.parse().py_err()?;
+    let solver: Solver = solver.parse().py_err()?;
     let c = case.inner.clone();
     let u: Vec<f64> = match speeds {
         Some(a) => a.as_array().to_vec(),
-        None => {
-            let [a, b, h] = c.flow.speeds;
-            speed_grid(a, b, h)
-        }
+        None => c.speeds(),
     };
     let inner = py
         .detach(move || fw_core::pipeline::sweep(&c, &u, solver, scheme, &|_| {}))
@@ -191,7 +168,7 @@ pub fn state_space(
     speed: f64,
     scheme: &str,
 ) -> PyResult<PyStateSpace> {
-    let scheme = parse_scheme(scheme)?;
+    let scheme: Scheme = scheme.parse().py_err()?;
     let c = case.inner.clone();
     let pencil = py
         .detach(move || fw_core::pipeline::state_space(&c, speed, scheme))
@@ -277,8 +254,8 @@ pub fn study(
     solver: &str,
     scheme: &str,
 ) -> PyResult<PyStudyResult> {
-    let scheme = parse_scheme(scheme)?;
-    let solver = parse_solver(solver)?;
+    let scheme: Scheme = scheme.parse().py_err()?;
+    let solver: Solver = solver.parse().py_err()?;
     let vals = values.as_array().to_vec();
     let c = case.inner.clone();
     let nan = f64::NAN;

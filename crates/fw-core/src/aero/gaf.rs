@@ -5,13 +5,8 @@
 //! Γᵗ = Γ̂ zᵗ, z = e^{iωΔt}. At reduced frequency k = ω c_ref/(2U) the phase
 //! per step is ωΔt = 2 k Δx / c_ref, independent of U. Eq. (14) becomes
 //! (zA + B) Γ̂ = z E ν̂; its wake rows are solved per strip in closed form,
-//!
-//! ```text
-//!   Γ̂_w1 = −(1 − 1/z) T̂_s,   Γ̂_wk = Γ̂_w(k−1)/z (k < N),   Γ̂_wN = Γ̂_w(N−1)/(z − α)
-//!   (N = 1: Γ̂_w1 = −(z − 1)/(z − α) T̂_s),
-//! ```
-//!
-//! T̂_s the strip's total bound circulation, leaving the M × M complex system
+//! `Γ̂_wk = c_k(z) T̂_s` ([`super::wake::wake_coefficients`]), T̂_s the
+//! strip's total bound circulation, leaving the M × M complex system
 //!
 //! ```text
 //!   [K_wing + Σ_s u_s(z) 1ᵀ_s] Γ̂/U = i κ w_r(P) + ∂w_r/∂ζ(P),   κ = 2k/c_ref,
@@ -37,6 +32,7 @@ use crate::error::{Error, Result};
 
 use super::AeroModel;
 use super::unsteady::ModalSamples;
+use super::wake::wake_coefficients;
 
 /// The GAF matrix at one reduced frequency.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -95,17 +91,10 @@ impl AeroModel {
         let mut mat = Mat::<c64>::from_fn(m, m, |i, j| c64::new(kk[(i, j)], 0.0));
         if k > 0.0 {
             for st in &lat.strips {
-                let nw = st.n_wake;
-                let mut coef = Vec::with_capacity(nw);
-                if nw == 1 {
-                    coef.push(-(z - one) / (z - alpha));
-                } else {
-                    coef.push(-(one - one / z));
-                    for kw in 1..nw {
-                        let d = if kw == nw - 1 { z - alpha } else { z };
-                        coef.push(coef[kw - 1] / d);
-                    }
-                }
+                let coef: Vec<c64> = wake_coefficients(z, st.n_wake, alpha)
+                    .into_iter()
+                    .map(|(c, _)| c)
+                    .collect();
                 let u: Vec<c64> = (0..m)
                     .map(|i| {
                         st.wake()

@@ -54,70 +54,49 @@ pub const CUTOFF: f64 = 1e-8;
 
 const INV_4PI: f64 = 0.25 / std::f64::consts::PI;
 
-#[inline(always)]
-fn sub(a: Vec3, b: Vec3) -> Vec3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-#[inline(always)]
-fn cross(a: Vec3, b: Vec3) -> Vec3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-#[inline(always)]
-fn dot(a: Vec3, b: Vec3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
 /// Velocity at `p` of a unit filament from `a` to `b` [1/m per unit Γ].
 #[inline]
 pub fn segment(p: Vec3, a: Vec3, b: Vec3) -> Vec3 {
-    let r0 = sub(b, a);
-    let r1 = sub(p, a);
-    let r2 = sub(p, b);
-    let c = cross(r1, r2);
-    let c2 = dot(c, c);
-    let l2 = dot(r0, r0);
+    let r0 = b - a;
+    let r1 = p - a;
+    let r2 = p - b;
+    let c = r1.cross(&r2);
+    let c2 = c.dot(&c);
+    let l2 = r0.dot(&r0);
     // |r1 × r2| = |r0| · distance from the line.
     if c2 <= CUTOFF * CUTOFF * l2 * l2 {
-        return [0.0; 3];
+        return Vec3::zeros();
     }
-    let n1 = dot(r1, r1).sqrt();
-    let n2 = dot(r2, r2).sqrt();
-    let f = INV_4PI * (dot(r0, r1) / n1 - dot(r0, r2) / n2) / c2;
-    [f * c[0], f * c[1], f * c[2]]
+    let n1 = r1.dot(&r1).sqrt();
+    let n2 = r2.dot(&r2).sqrt();
+    let f = INV_4PI * (r0.dot(&r1) / n1 - r0.dot(&r2) / n2) / c2;
+    c * f
 }
 
 /// Velocity at `p` of a unit semi-infinite filament starting at `a` and
 /// running to infinity along the unit vector `e` [1/m per unit Γ].
 #[inline]
 pub fn semi_infinite(p: Vec3, a: Vec3, e: Vec3) -> Vec3 {
-    let r = sub(p, a);
-    let r2 = dot(r, r);
-    let er = dot(e, r);
+    let r = p - a;
+    let r2 = r.dot(&r);
+    let er = e.dot(&r);
     let d2 = r2 - er * er;
     if d2 <= CUTOFF * CUTOFF * r2 {
-        return [0.0; 3];
+        return Vec3::zeros();
     }
-    let c = cross(e, r);
+    let c = e.cross(&r);
     let f = INV_4PI * (1.0 + er / r2.sqrt()) / d2;
-    [f * c[0], f * c[1], f * c[2]]
+    c * f
 }
 
 /// Velocity at `p` of a unit horseshoe: ∞ → `a` → `b` → ∞, legs along +x.
 #[inline]
 pub fn horseshoe(p: Vec3, a: Vec3, b: Vec3) -> Vec3 {
-    const E: Vec3 = [1.0, 0.0, 0.0];
+    let e = Vec3::x();
     let s = segment(p, a, b);
-    let la = semi_infinite(p, a, E);
-    let lb = semi_infinite(p, b, E);
-    [
-        s[0] + lb[0] - la[0],
-        s[1] + lb[1] - la[1],
-        s[2] + lb[2] - la[2],
-    ]
+    let la = semi_infinite(p, a, e);
+    let lb = semi_infinite(p, b, e);
+    s + lb - la
 }
 
 /// Velocity at `p` of a unit horseshoe and, if `mirror`, its image in y = 0
@@ -128,10 +107,9 @@ pub fn horseshoe_mirrored(p: Vec3, a: Vec3, b: Vec3, mirror: bool) -> Vec3 {
     if !mirror {
         return v;
     }
-    let ai = [a[0], -a[1], a[2]];
-    let bi = [b[0], -b[1], b[2]];
-    let w = horseshoe(p, ai, bi);
-    [v[0] - w[0], v[1] - w[1], v[2] - w[2]]
+    let ai = Vec3::new(a[0], -a[1], a[2]);
+    let bi = Vec3::new(b[0], -b[1], b[2]);
+    v - horseshoe(p, ai, bi)
 }
 
 /// Parallelism of a low-level kernel.
@@ -171,7 +149,7 @@ pub fn assemble_influence(lattice: &Lattice, out: &mut [f64], par: Parallelism) 
         for (jj, col) in cols.chunks_mut(m).enumerate() {
             let [a, b] = lattice.vortex(bi * COLS + jj);
             for (c, (p, nrm)) in col.iter_mut().zip(&pts) {
-                *c = dot(horseshoe_mirrored(*p, a, b, mirror), *nrm);
+                *c = horseshoe_mirrored(*p, a, b, mirror).dot(nrm);
             }
         }
     };

@@ -204,11 +204,7 @@ pub struct SamplePoints {
 }
 
 fn lerp(a: Vec3, b: Vec3, t: f64) -> Vec3 {
-    [
-        a[0] + t * (b[0] - a[0]),
-        a[1] + t * (b[1] - a[1]),
-        a[2] + t * (b[2] - a[2]),
-    ]
+    a + (b - a) * t
 }
 
 impl Lattice {

@@ -2,9 +2,10 @@
 //! paper's Sec. II.B–C (Eqs. 11–18) on the folded, non-planar wing.
 //!
 //! Data flow: this stage takes plain data — the [`Geometry`], the
-//! [`LatticeSpec`] and, for the modal maps, mode shapes *sampled by the
-//! caller* at the points [`Lattice::sample_points`] asks for
-//! ([`ModalSamples`]). It never calls the structure or coupling stages.
+//! [`LatticeSpec`] and, for the modal maps, mode shapes at the points
+//! [`Lattice::sample_points`] asks for ([`ModalSamples`], sampled from the
+//! structure stage's component modes by [`sample_modes`] or given by the
+//! caller). It never calls the structure or coupling stages.
 //!
 //! Pipeline inside the stage, one submodule each:
 //! 1. [`lattice`] — strips, wing and wake elements, counts, sample points;
@@ -14,8 +15,17 @@
 //! 4. [`unsteady`] — the discrete-time lattice: \[A\], \[B\] (Eq. 12), the
 //!    downwash map \[E\] (Eqs. 13–14), the pressure of Eq. (15) and the
 //!    generalized forces \[B1\], \[B2\] (Eq. 18); a time marcher;
-//! 5. [`gaf`] — generalized aerodynamic forces at reduced frequencies from the
-//!    frequency response of the discrete-time lattice.
+//! 5. [`modal`] — component mode shapes sampled at the lattice points;
+//! 6. [`operator`] — the lattice in modal coordinates as the aeroelastic
+//!    stage needs it: [A], [B], [E], F± of Eqs. (14) and (18), the wake's
+//!    delay-line layout, and the speed-independent one-step map
+//!    `M_a = −A⁻¹B` with its input and output products;
+//! 7. [`wake`] — the wake's delay line in the frequency domain (one
+//!    recurrence, used by the next two);
+//! 8. [`gaf`] — generalized aerodynamic forces at reduced frequencies from the
+//!    frequency response of the discrete-time lattice;
+//! 9. [`transfer`] — the lattice transfer function G(z) with the wake
+//!    eliminated in closed form (the fast sweep's per-speed aerodynamics).
 //!
 //! # Use
 //!
@@ -110,8 +120,12 @@ use crate::geometry::Geometry;
 pub mod gaf;
 pub mod kernel;
 pub mod lattice;
+pub mod modal;
+pub mod operator;
 pub mod steady;
+pub mod transfer;
 pub mod unsteady;
+pub mod wake;
 
 #[cfg(test)]
 mod tests;
@@ -119,7 +133,10 @@ mod tests;
 pub use gaf::{FrequencyResponse, GafMatrix};
 pub use kernel::{Parallelism, influence_matrix};
 pub use lattice::{Lattice, LatticeSpec, SamplePoints, Strip, WakeElement, WingElement};
+pub use modal::sample_modes;
+pub use operator::{AeroOperator, LatticeMap, WakeLayout, WakeStrip};
 pub use steady::{SteadySolution, StripLoad};
+pub use transfer::LatticeTransfer;
 pub use unsteady::{DiscreteSystem, ModalSamples, TimeMarcher};
 
 /// Reference quantities of the coefficients.

@@ -5,6 +5,7 @@ use faer::linalg::solvers::Solve;
 use super::kernel::{Parallelism, horseshoe, segment, semi_infinite};
 use super::*;
 use crate::case::Case;
+use crate::geometry::Vec3;
 use crate::geometry::{ComponentGeometry, Geometry, rotation_x};
 
 /// A single flat trapezoid (root chord `c0`, tip `c1`, span `l`, LE sweep
@@ -18,7 +19,7 @@ fn plate(c0: f64, c1: f64, l: f64, sweep: f64, theta: f64, origin: [f64; 3]) -> 
         span: l,
         le_sweep: sweep,
         fold_angle: theta,
-        origin,
+        origin: origin.into(),
         rotation: rotation_x(theta),
     }
 }
@@ -71,14 +72,11 @@ fn square_ring_centre_velocity_is_closed_form() {
     // Unit ring of side a: |v| = 2√2 Γ / (π a) at the centre, along the
     // right-hand normal of the circulation.
     let a = 0.37;
-    let p = [[0.0, 0.0, 0.0], [a, 0.0, 0.0], [a, a, 0.0], [0.0, a, 0.0]];
-    let c = [0.5 * a, 0.5 * a, 0.0];
-    let mut v = [0.0; 3];
+    let p = [[0.0, 0.0, 0.0], [a, 0.0, 0.0], [a, a, 0.0], [0.0, a, 0.0]].map(Vec3::from);
+    let c = Vec3::new(0.5 * a, 0.5 * a, 0.0);
+    let mut v = Vec3::zeros();
     for k in 0..4 {
-        let s = segment(c, p[k], p[(k + 1) % 4]);
-        for d in 0..3 {
-            v[d] += s[d];
-        }
+        v += segment(c, p[k], p[(k + 1) % 4]);
     }
     let exact = 2.0 * 2f64.sqrt() / (std::f64::consts::PI * a);
     assert!((v[2] - exact).abs() < 1e-13 * exact, "{} vs {exact}", v[2]);
@@ -87,17 +85,17 @@ fn square_ring_centre_velocity_is_closed_form() {
 
 #[test]
 fn semi_infinite_leg_is_the_limit_of_a_long_segment() {
-    let a = [0.1, -0.2, 0.05];
-    let p = [0.7, 0.3, -0.4];
-    let e = [1.0, 0.0, 0.0];
-    let far = [a[0] + 1e7, a[1], a[2]];
+    let a = Vec3::new(0.1, -0.2, 0.05);
+    let p = Vec3::new(0.7, 0.3, -0.4);
+    let e = Vec3::x();
+    let far = Vec3::new(a[0] + 1e7, a[1], a[2]);
     let v1 = semi_infinite(p, a, e);
     let v2 = segment(p, a, far);
     for d in 0..3 {
         assert!((v1[d] - v2[d]).abs() < 1e-9, "{v1:?} vs {v2:?}");
     }
     // An infinite line (two legs) gives Γ/(2π d).
-    let back = semi_infinite(p, a, [-1.0, 0.0, 0.0]);
+    let back = semi_infinite(p, a, -Vec3::x());
     let d = ((p[1] - a[1]).powi(2) + (p[2] - a[2]).powi(2)).sqrt();
     let vline: f64 = (0..3)
         .map(|k| (v1[k] - back[k]).powi(2))
@@ -108,14 +106,14 @@ fn semi_infinite_leg_is_the_limit_of_a_long_segment() {
 
 #[test]
 fn points_on_a_filament_get_its_principal_value() {
-    let a = [0.0, 0.0, 0.0];
-    let b = [0.0, 1.0, 0.0];
+    let a = Vec3::zeros();
+    let b = Vec3::new(0.0, 1.0, 0.0);
     // On the segment, on its extension, at its ends: zero, finite.
-    for p in [[0.0, 0.5, 0.0], [0.0, 2.0, 0.0], a, b] {
+    for p in [Vec3::new(0.0, 0.5, 0.0), Vec3::new(0.0, 2.0, 0.0), a, b] {
         let v = segment(p, a, b);
         assert!(v.iter().all(|x| *x == 0.0), "{v:?}");
     }
-    let v = horseshoe([0.0, 0.5, 0.0], a, b);
+    let v = horseshoe(Vec3::new(0.0, 0.5, 0.0), a, b);
     assert!(v.iter().all(|x| x.is_finite()));
 }
 

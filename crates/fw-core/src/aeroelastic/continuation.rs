@@ -1,6 +1,8 @@
-//! The fast sweep: every branch continued speed by speed by Newton's method
-//! on the condensed system ([`super::transfer`]; exact or reduced lattice)
-//! instead of all roots at every speed ([`super::sweep::sweep`]).
+//! The fast sweep, `Solver::Fast`: every branch continued speed by speed
+//! by Newton's method on the condensed system ([`super::condensed`]: the
+//! full-order lattice through its transfer function, the wake eliminated,
+//! so every root is a root of the full-order map to the Newton tolerance)
+//! instead of all roots at every speed ([`super::dense`]).
 //!
 //! Same branches, flutter/divergence refinement and output as the dense
 //! sweep. A continuation step predicts each branch root by the secant,
@@ -15,87 +17,126 @@
 //!
 //! Otherwise the step is halved (up to [`TrackParams::max_bisections`]);
 //! at the deepest level the roots nearest the predictions are assigned
-//! nearest-first, the dense sweep's rule ([`BranchSolver::assign_near`]:
-//! all roots of the dense reduced map, or local contour searches on the
-//! exact lattice, [`assign_local`]).
+//! nearest-first, the dense sweep's rule ([`FastOrder::assign_near`]: local
+//! contour searches, [`assign_local`], the dense solve where they cannot
+//! decide).
 //!
 //! Divergent at a speed: `det T(1) < 0` (an odd number of real roots beyond
 //! z = 1 of the whole coupled system, tracked or not) or a tracked branch
-//! root real and unstable. Every flutter and divergence point of the
-//! reduced lattice gets an error estimate `|δλ| / |∂ Re λ/∂U|` from the
-//! full-order root near it; a point whose estimate exceeds
-//! [`TrackParams::speed_tolerance`] is checked (and if needed refined) on
-//! the full-order model. On the exact lattice the points are the full-order
-//! ones already.
+//! root real and unstable. Every flutter point carries the estimate
+//! `|Re λ / (∂ Re λ/∂U)|` of its distance from the crossing; where that
+//! exceeds [`TrackParams::speed_tolerance`] the point is corrected along
+//! the branch until it does not.
 
 use faer::c64;
 
 use crate::error::{Error, Result};
 
-use super::sweep::{
-    self, RootSource, Roots, SweepResult, TrackParams, assign, check_speeds, divergence_point,
-    flutter_points, verify_divergence, verify_flutter,
-};
-use super::transfer::{BranchRoot, mac};
+use crate::aero::LatticeTransfer;
+use crate::report::SweepResult;
+
+use super::Solver;
+use super::condensed::{self, BranchRoot, Condensed, mac};
+use super::crossings::{check_speeds, divergence_point, finish, flutter_points};
+use super::dense::{FullOrder, RootSource, roots_of};
+use super::structure::StructuralBlocks;
+use super::tracking::{Roots, TrackParams, assign};
 
 /// Newton from a set of guesses at one continuation point (`None` where it failed).
 type Solve<'a> = dyn Fn(&[c64]) -> Result<Vec<Option<BranchRoot>>> + 'a;
 /// The same at a given continuation parameter (speed or air fraction).
 type SolveAt<'a> = dyn Fn(f64, &[c64]) -> Result<Vec<Option<BranchRoot>>> + 'a;
 /// The nearest-first assignment at a continuation parameter (see
-/// [`BranchSolver::assign_near`]).
+/// [`FastOrder::assign_near`]).
 type Assign<'a> = dyn Fn(f64, &[c64], &[f64]) -> Result<(Roots, Vec<usize>)> + 'a;
 
 /// Smallest MAC between a branch's null vectors at two consecutive
 /// continuation points for the step to count as continuous.
 pub const MIN_MAC: f64 = 0.8;
 
-/// Branch roots by Newton at one speed (the fast path's per-speed work).
-pub trait BranchSolver: Sync {
+/// Corrections allowed along the branch for a flutter point whose distance
+/// estimate exceeds the speed tolerance.
+const CORRECTION_STEPS: usize = 8;
+
+/// Branch roots by Newton on the full-order lattice through its transfer
+/// function (the fast path's per-speed work), the dense full-order solve
+/// of the same model as its fallback.
+pub struct FastOrder<'a> {
+    /// The lattice transfer function (wake eliminated).
+    pub aero: &'a LatticeTransfer,
+    /// The same model densely (deepest bisection level).
+    pub full: FullOrder<'a>,
+}
+
+impl FastOrder<'_> {
+    /// The condensed system at `speed` [m/s] with the density scaled by
+    /// `air` ∈ [0, 1].
+    pub fn condensed(&self, speed: f64, air: f64) -> Result<Condensed<'_>> {
+        let f = &self.full;
+        let c = condensed::coupling(self.aero, f.structure, speed, air * f.density, f.scheme)?;
+        Ok(Condensed::new(self.aero, c))
+    }
+
     /// The roots nearest each guess [1/s] at `speed` [m/s] with the air
-    /// density scaled by `air` ∈ [0, 1]; `None` where Newton failed.
-    fn solve(&self, speed: f64, air: f64, guesses: &[c64]) -> Result<Vec<Option<BranchRoot>>>;
-    /// Whether an odd number of real roots lies beyond z = 1 at `speed`.
-    fn divergent(&self, speed: f64) -> Result<bool>;
-    /// All roots of the same model at `speed` (dense fallback).
-    fn dense(&self) -> &dyn RootSource;
-    /// The roots at `speed` with the density scaled by `air`, assigned
-    /// nearest-first to the predictions `pred` (the dense sweep's rule):
-    /// the roots the choice was made from and the pick per prediction.
-    /// `within[b]` bounds the distance of some root from `pred[b]` (a local
-    /// search may use it); by default all roots of the dense model.
-    fn assign_near(
+    /// density scaled by `air` ∈ [0, 1], by Newton; `None` where it failed.
+    pub fn newton_roots(
         &self,
         speed: f64,
         air: f64,
-        pred: &[c64],
-        within: &[f64],
-    ) -> Result<(Roots, Vec<usize>)> {
-        let _ = within;
-        assign_dense(self.dense(), speed, air, pred)
+        guesses: &[c64],
+    ) -> Result<Vec<Option<BranchRoot>>> {
+        self.condensed(speed, air)?.newton_all(guesses)
     }
-    /// The roots at `speed` with no air, among them the structural ones
-    /// the branches start from.
-    fn no_air(&self, speed: f64) -> Result<Roots> {
-        self.dense().roots_with_air(speed, 0.0)
+
+    /// Whether an odd number of real roots lies beyond z = 1 at `speed`.
+    pub fn divergent(&self, speed: f64) -> Result<bool> {
+        self.condensed(speed, 1.0)?.divergent()
     }
-    /// The full-order root nearest a converged `root` at `speed`.
-    fn full_root(&self, speed: f64, root: &BranchRoot) -> Result<c64>;
-    /// Whether the roots are the full-order ones already (no model error).
-    fn full_root_is_exact(&self) -> bool {
-        false
+
+    /// With no air the coupled map is block triangular: its roots are the
+    /// lattice's and the structure's, and the branches start from the
+    /// latter (Φ of the structural step, 2R × 2R).
+    pub fn no_air(&self, speed: f64) -> Result<Roots> {
+        let f = &self.full;
+        let dt = self.aero.panel_length / speed;
+        let blocks = StructuralBlocks::new(f.structure, dt, 0.0, f.scheme);
+        roots_of(&blocks.phi, speed, dt, "the structural step")
     }
+
     /// Another root than `found` (and its conjugate) by deflated Newton
     /// from `guess`, if one converges without leaving the disc of `radius`
     /// [1/s] around the guess.
-    fn partner(
+    pub fn neighbour(
         &self,
         speed: f64,
         air: f64,
         guess: c64,
         found: c64,
         radius: f64,
-    ) -> Result<Option<c64>>;
+    ) -> Result<Option<c64>> {
+        self.condensed(speed, air)?.neighbour(guess, found, radius)
+    }
+
+    /// The roots at `speed` with the density scaled by `air`, assigned
+    /// nearest-first to the predictions `pred` (the dense sweep's rule):
+    /// the roots the choice was made from and the pick per prediction.
+    /// `within[b]` bounds the distance of some root from `pred[b]`. Local
+    /// contour searches ([`Condensed::contour_roots`], [`assign_local`]);
+    /// the dense full-order solve where they cannot settle the choice.
+    pub fn assign_near(
+        &self,
+        speed: f64,
+        air: f64,
+        pred: &[c64],
+        within: &[f64],
+    ) -> Result<(Roots, Vec<usize>)> {
+        let t = self.condensed(speed, air)?;
+        let disc = |c: c64, r: f64| t.contour_roots(c, r);
+        if let Some(done) = assign_local(speed, pred, within, &disc)? {
+            return Ok(done);
+        }
+        assign_dense(&self.full, speed, air, pred)
+    }
 }
 
 /// The branch roots and their null vectors at one continuation point.
@@ -279,27 +320,27 @@ fn with_vectors(
 }
 
 /// The root of one branch at `speed` nearest `guess` by Newton, falling
-/// back to the nearest root of [`BranchSolver::assign_near`] if Newton fails.
+/// back to the nearest root of [`FastOrder::assign_near`] if Newton fails.
 fn root_near(
-    solver: &dyn BranchSolver,
+    solver: &FastOrder<'_>,
     speed: f64,
     guess: c64,
     evals: &mut usize,
 ) -> Result<BranchRoot> {
     *evals += 1;
-    if let Some(r) = solver.solve(speed, 1.0, &[guess])?.pop().flatten() {
+    if let Some(r) = solver.newton_roots(speed, 1.0, &[guess])?.pop().flatten() {
         return Ok(r);
     }
     *evals += 1;
     let (roots, pick) = solver.assign_near(speed, 1.0, &[guess], &[guess.norm() + 1.0])?;
     let l = roots.lambda[pick[0]];
     solver
-        .solve(speed, 1.0, &[l])?
+        .newton_roots(speed, 1.0, &[l])?
         .pop()
         .flatten()
         .ok_or_else(|| Error::NoConvergence {
             what: format!("Newton on a branch root at {speed} m/s, even from the dense root"),
-            iterations: 0,
+            iterations: condensed::MAX_ITERATIONS,
         })
 }
 
@@ -407,12 +448,9 @@ pub(super) fn assign_local(
 }
 
 /// The fast sweep over `speeds` [m/s]: branches from `structural` (one
-/// structural root per system mode, Im ≥ 0) continued by `solver`, flutter
-/// and divergence points estimated against — and where needed checked on —
-/// the full-order model `full`.
+/// structural root per system mode, Im ≥ 0) continued by `solver`.
 pub fn sweep_continued(
-    solver: &dyn BranchSolver,
-    full: &dyn RootSource,
+    solver: &FastOrder<'_>,
     speeds: &[f64],
     structural: &[c64],
     params: &TrackParams,
@@ -427,14 +465,14 @@ pub fn sweep_continued(
     evals += 1;
     let pick0 = assign(structural, &no_air)?;
     let lam0: Vec<c64> = pick0.iter().map(|&k| no_air.lambda[k]).collect();
-    let start = solver.solve(u0, 0.0, &lam0)?;
+    let start = solver.newton_roots(u0, 0.0, &lam0)?;
     let vec0 = start
         .into_iter()
         .enumerate()
         .map(|(b, r)| {
             r.map(|r| r.right).ok_or_else(|| Error::NoConvergence {
                 what: format!("Newton on structural root {} with no air", b + 1),
-                iterations: 0,
+                iterations: condensed::MAX_ITERATIONS,
             })
         })
         .collect::<Result<Vec<_>>>()?;
@@ -443,9 +481,9 @@ pub fn sweep_continued(
         vec: vec0,
     };
     let nb = structural.len();
-    let by_air = |a: f64, g: &[c64]| solver.solve(u0, a, g);
+    let by_air = |a: f64, g: &[c64]| solver.newton_roots(u0, a, g);
     let dense_air = |a: f64, g: &[c64], w: &[f64]| solver.assign_near(u0, a, g, w);
-    let partner_air = |a: f64, g: c64, f: c64, rad: f64| solver.partner(u0, a, g, f, rad);
+    let partner_air = |a: f64, g: c64, f: c64, rad: f64| solver.neighbour(u0, a, g, f, rad);
     let mut slope = vec![c64::new(0.0, 0.0); nb];
     let n_air = 8;
     for j in 1..=n_air {
@@ -466,9 +504,9 @@ pub fn sweep_continued(
         state = s1;
         slope = sl;
     }
-    let by_speed = |u: f64, g: &[c64]| solver.solve(u, 1.0, g);
+    let by_speed = |u: f64, g: &[c64]| solver.newton_roots(u, 1.0, g);
     let dense_speed = |u: f64, g: &[c64], w: &[f64]| solver.assign_near(u, 1.0, g, w);
-    let partner_speed = |u: f64, g: c64, f: c64, rad: f64| solver.partner(u, 1.0, g, f, rad);
+    let partner_speed = |u: f64, g: c64, f: c64, rad: f64| solver.neighbour(u, 1.0, g, f, rad);
     let mut slope = vec![c64::new(0.0, 0.0); nb];
     let mut history = vec![state.lam.clone()];
     // Divergent: det T(1) < 0 (an odd number of real roots beyond z = 1),
@@ -506,7 +544,7 @@ pub fn sweep_continued(
     let mut flutter = flutter_points(speeds, &history, params, &mut |_, u, g| {
         root_near(solver, u, g, &mut evals).map(|r| r.lambda)
     })?;
-    let mut divergence = divergence_point(speeds, first_divergent, params, &mut |u| {
+    let divergence = divergence_point(speeds, first_divergent, params, &mut |u| {
         evals += 1;
         if solver.divergent(u)? {
             return Ok(true);
@@ -522,78 +560,50 @@ pub fn sweep_continued(
             .map(|(a, b)| a + (b - a) * w)
             .collect();
         let roots: Vec<c64> = solver
-            .solve(u, 1.0, &guesses)?
+            .newton_roots(u, 1.0, &guesses)?
             .into_iter()
             .flatten()
             .map(|r| r.lambda)
             .collect();
         Ok(tracked(&roots))
     })?;
-    // Error estimates against the full-order roots (the roots themselves on
-    // the exact lattice; the Rayleigh functional on the Hessenberg lattice
-    // for the reduced one); the dense full-order check only where the
-    // estimate is not within the tolerance.
-    let mut full_checks = 0;
+    // The distance of each refined point from the crossing of its root,
+    // |Re λ / (∂ Re λ/∂U)|; a point farther than the speed tolerance is
+    // moved along the branch by that estimate until it is not.
     let h = 0.01;
     for f in &mut flutter {
-        let u = f.speed;
+        let mut u = f.speed;
         let guess = c64::new(0.0, 2.0 * std::f64::consts::PI * f.frequency_hz);
-        let r = root_near(solver, u, guess, &mut evals)?;
+        let mut r = root_near(solver, u, guess, &mut evals)?;
         let rp = root_near(solver, u + h, r.lambda, &mut evals)?;
         let rm = root_near(solver, u - h, r.lambda, &mut evals)?;
         let dg = (rp.lambda.re - rm.lambda.re) / (2.0 * h);
-        let lf = solver.full_root(u, &r)?;
-        let est = if dg.abs() > 0.0 {
-            (lf.re / dg).abs()
-        } else {
-            f64::INFINITY
-        };
-        if est <= params.speed_tolerance && (lf - r.lambda).norm() <= 0.05 * r.lambda.norm() {
-            f.speed = u;
-            f.frequency_hz = lf.im / (2.0 * std::f64::consts::PI);
-            f.error_estimate = est;
-        } else {
-            let (v, lv, e, n) = verify_flutter(full, u, r.lambda, dg, params)?;
-            full_checks += n;
-            f.speed = v;
-            f.frequency_hz = lv.im / (2.0 * std::f64::consts::PI);
-            f.error_estimate = e;
-        }
-    }
-    if let Some(d) = divergence.as_mut().filter(|_| !solver.full_root_is_exact()) {
-        // (On the full-order model itself the bisection is the dense
-        // path's, error estimate 0.)
-        let u = d.speed;
-        let est = if u > speeds[0] {
-            let r = root_near(solver, u, c64::new(0.0, 0.0), &mut evals)?;
-            let rp = root_near(solver, u + h, r.lambda, &mut evals)?;
-            let rm = root_near(solver, u - h, r.lambda, &mut evals)?;
-            let dl = (rp.lambda.re - rm.lambda.re) / (2.0 * h);
-            let lf = solver.full_root(u, &r)?;
-            if dl.abs() > 0.0 && r.lambda.im == 0.0 {
-                (lf.re / dl).abs()
+        let estimate = |r: &BranchRoot| {
+            if dg.abs() > 0.0 {
+                (r.lambda.re / dg).abs()
             } else {
                 f64::INFINITY
             }
-        } else {
-            f64::INFINITY
         };
-        if est <= params.speed_tolerance {
-            d.error_estimate = est;
-        } else {
-            let (v, e, n) = verify_divergence(full, u, params)?;
-            full_checks += n;
-            d.speed = v;
-            d.error_estimate = e;
+        let mut est = estimate(&r);
+        let mut steps = 0;
+        while est.is_nan() || est > params.speed_tolerance {
+            if steps == CORRECTION_STEPS || !dg.is_finite() || dg == 0.0 {
+                return Err(Error::NoConvergence {
+                    what: format!(
+                        "the flutter point near {u:.3} m/s (distance estimate {est:.2e} m/s)"
+                    ),
+                    iterations: steps,
+                });
+            }
+            u -= r.lambda.re / dg;
+            r = root_near(solver, u, r.lambda, &mut evals)?;
+            est = estimate(&r);
+            steps += 1;
         }
+        f.speed = u;
+        f.frequency_hz = r.lambda.im / (2.0 * std::f64::consts::PI);
+        f.error_estimate = est;
     }
-    sweep::finish(
-        speeds,
-        &history,
-        flutter,
-        divergence,
-        evals,
-        "fast",
-        full_checks,
-    )
+    finish(speeds, &history, flutter, divergence, evals, Solver::Fast)
 }

@@ -29,6 +29,11 @@ pub enum Scheme {
     Trapezoidal,
 }
 
+crate::keyword::keyword_enum!(Scheme, "scheme", {
+    Exact => "exact",
+    Trapezoidal => "trapezoidal",
+});
+
 /// One mode's discrete step `x⁺ = Φ x + γ f`, state (ν̇, ν).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ModeStep {

@@ -2,9 +2,12 @@
 
 use faer::{Mat, c64};
 
-use super::sweep::RootSource;
-use super::transfer::LatticeTransfer;
+use super::condensed::{Condensed, coupling};
+use super::dense::eigenvalues;
+use super::tracking::continuous_roots;
 use super::*;
+use crate::aero::transfer::tests::delay_line_operator;
+use crate::aero::{AeroOperator, LatticeMap, LatticeTransfer};
 
 /// A small, well-conditioned synthetic lattice operator (n vortices, R modes).
 fn synthetic(n: usize, R: usize, coupling: f64) -> AeroOperator {
@@ -38,12 +41,12 @@ fn structure() -> Structure {
 #[test]
 fn transition_matches_pencil() {
     let op = synthetic(12, 2, 0.7);
-    let pre = Precomputed::new(&op).unwrap();
+    let pre = LatticeMap::new(&op).unwrap();
     let st = structure();
     for scheme in [Scheme::Exact, Scheme::Trapezoidal] {
-        let S = pre.transition(&st, 20.0, 1.2, scheme).unwrap();
+        let S = transition(&pre, &st, 20.0, 1.2, scheme).unwrap();
         let mut zs = eigenvalues(&S, "S").unwrap();
-        let p = pre.pencil(&st, 20.0, 1.2, scheme).unwrap();
+        let p = pencil(&pre, &st, 20.0, 1.2, scheme).unwrap();
         // (z L + R) y = 0  ⇔  (−R) y = z L y
         let neg = -&p.rhs;
         let g = neg.generalized_eigen(&p.lhs).unwrap();
@@ -64,10 +67,10 @@ fn transition_matches_pencil() {
 #[test]
 fn no_air_gives_exact_structural_roots() {
     let op = synthetic(10, 2, 0.5);
-    let pre = Precomputed::new(&op).unwrap();
+    let pre = LatticeMap::new(&op).unwrap();
     let st = structure();
     let src = FullOrder {
-        pre: &pre,
+        lattice: &pre,
         structure: &st,
         density: 0.0,
         scheme: Scheme::Exact,
@@ -90,7 +93,7 @@ fn no_air_gives_exact_structural_roots() {
 #[test]
 fn sweep_tracks_and_refines() {
     let op = synthetic(16, 2, 3.0);
-    let pre = Precomputed::new(&op).unwrap();
+    let pre = LatticeMap::new(&op).unwrap();
     let st = structure();
     let speeds: Vec<f64> = (1..=40).map(|k| k as f64).collect();
     let res = sweep_full(
@@ -110,7 +113,7 @@ fn sweep_tracks_and_refines() {
     for f in &res.flutter {
         // Refined root's damping is zero to the bracket's resolution.
         let src = FullOrder {
-            pre: &pre,
+            lattice: &pre,
             structure: &st,
             density: 1.2,
             scheme: Scheme::Exact,
@@ -139,37 +142,28 @@ fn unresolved_mode_is_an_input_error() {
     assert!(e.is_input() && e.to_string().contains("flow.speeds[0]"));
 }
 
-/// The condensed 2R × 2R system of the fast path: Newton from a perturbed
-/// eigenvalue converges to the eigenvalue of the dense reduced map S (the
-/// Schur complement is exact, [`transfer`]); the parity of the real roots
-/// beyond z = 1 equals the sign test det T(1) < 0; and the full-order
-/// correction on the Hessenberg lattice lands on the dense full-order
-/// eigenvalue to far below the reduction error.
+/// The condensed 2R × 2R system of the fast path on a lattice-shaped
+/// operator (delay-line wakes): Newton from a perturbed eigenvalue of the
+/// dense full-order map S converges to that eigenvalue (the Schur
+/// complement through the lattice transfer function is exact,
+/// [`condensed`]), its right vector is a null vector of T, and the parity
+/// of the real roots beyond z = 1 equals the sign test det T(1) < 0.
 #[test]
-fn condensed_roots_match_dense_maps() {
-    let op = synthetic(40, 2, 0.7);
-    let pre = Precomputed::new(&op).unwrap();
+fn condensed_roots_match_dense_map() {
+    let map = LatticeMap::new(&delay_line_operator()).unwrap();
+    let aero = LatticeTransfer::new(&map).unwrap();
     let st = structure();
-    // A deliberately loose reduction, so the full-order correction matters.
-    let fast = BalancedAero::new(&pre, 1e-2).unwrap();
-    assert!(fast.order() < 40);
-    let rom = &fast.reduced;
     let (speed, rho) = (20.0, 1.2);
-    let dt = pre.dt(speed);
-    let S = rom.transition(&st, speed, rho, Scheme::Exact).unwrap();
-    let dense = sweep::continuous_roots(speed, &eigenvalues(&S, "S").unwrap(), dt);
-    let full = FullOrder {
-        pre: &pre,
-        structure: &st,
-        density: rho,
-        scheme: Scheme::Exact,
-    };
-    let full_roots = full.roots(speed).unwrap();
-    let c = rom.coupling(&st, speed, rho, Scheme::Exact).unwrap();
-    let t = transfer::Condensed::new(rom, c);
+    let dt = map.dt(speed);
+    let S = transition(&map, &st, speed, rho, Scheme::Exact).unwrap();
+    let dense = continuous_roots(speed, &eigenvalues(&S, "S").unwrap(), dt);
+    let t = Condensed::new(
+        &aero,
+        coupling(&aero, &st, speed, rho, Scheme::Exact).unwrap(),
+    );
     let mut checked = 0;
     for l in structural_roots(&st) {
-        // the dense reduced root nearest the structural one
+        // the dense root nearest the structural one
         let target = *dense
             .lambda
             .iter()
@@ -187,35 +181,21 @@ fn condensed_roots_match_dense_maps() {
         let (T, _) = t.t_and_derivative(z);
         let v = Mat::<c64>::from_fn(r.right.len(), 1, |i, _| r.right[i]);
         assert!((&T * &v).norm_l2() < 1e-8 * T.norm_l2());
-        // full-order correction vs the dense full-order root
-        let lf = t.full_root(&fast.full, &r).unwrap();
-        let exact = *full_roots
-            .lambda
-            .iter()
-            .min_by(|a, b| (*a - lf).norm().total_cmp(&(*b - lf).norm()))
-            .unwrap();
-        let rom_err = (r.lambda - exact).norm();
-        let corr_err = (lf - exact).norm();
-        assert!(
-            corr_err < 1e-3 * rom_err.max(1e-9) || corr_err < 1e-9 * exact.norm(),
-            "reduced {} full {exact} corrected {lf}",
-            r.lambda
-        );
         checked += 1;
     }
     assert_eq!(checked, 2);
     // Divergence parity against the dense roots, for several densities
     // (both outcomes must occur for the test to mean anything).
     let mut seen = [false, false];
-    for rho in [0.0, 1.2, 40.0, 400.0, 4000.0, 40000.0] {
-        let S = rom.transition(&st, speed, rho, Scheme::Exact).unwrap();
+    for rho in [0.0, 1.2, 40.0, 400.0, 4e3, 4e4, 4e5, 4e6, 4e7] {
+        let S = transition(&map, &st, speed, rho, Scheme::Exact).unwrap();
         let z = eigenvalues(&S, "S").unwrap();
         let beyond = z
             .iter()
             .filter(|v| v.im.abs() <= 1e-10 * v.norm() && v.re > 1.0)
             .count();
-        let c = rom.coupling(&st, speed, rho, Scheme::Exact).unwrap();
-        let d = transfer::Condensed::new(rom, c).divergent().unwrap();
+        let c = coupling(&aero, &st, speed, rho, Scheme::Exact).unwrap();
+        let d = Condensed::new(&aero, c).divergent().unwrap();
         assert_eq!(
             d,
             beyond % 2 == 1,

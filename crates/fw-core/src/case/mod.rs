@@ -268,9 +268,28 @@ impl Case {
 
     /// Read a case file from disk.
     pub fn from_path(path: &std::path::Path) -> Result<Case> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::input(path.display().to_string(), format!("cannot read: {e}")))?;
-        Case::from_toml_str(&text)
+        Case::load(Some(path), &[])
+    }
+
+    /// The case an interface runs: the file at `path` (the embedded duke
+    /// case when `None`) with `PATH=VALUE` overrides as `--set` gives them
+    /// ([`parse_override`]), validated. An unreadable file is an input
+    /// error naming the path.
+    pub fn load(path: Option<&std::path::Path>, overrides: &[String]) -> Result<Case> {
+        let overrides = overrides
+            .iter()
+            .map(|s| parse_override(s))
+            .collect::<Result<Vec<_>>>()?;
+        let text = match path {
+            None => DUKE_TOML.to_string(),
+            Some(p) => std::fs::read_to_string(p).map_err(|e| {
+                Error::input(
+                    p.display().to_string(),
+                    format!("cannot read the case file: {e}"),
+                )
+            })?,
+        };
+        Case::from_toml_str_with(&text, &overrides)
     }
 
     /// A copy with `PATH=VALUE` overrides applied (values in TOML syntax;
@@ -335,6 +354,7 @@ impl Case {
                 format!("stop speed {stop} is below the start speed {start}"),
             ));
         }
+        grid("flow.speeds", start, stop, step)?;
         if let Some(dx) = self.lattice.panel_length {
             positive("lattice.panel_length", dx)?;
         }
@@ -570,17 +590,67 @@ impl Case {
         }
     }
 
-    /// The sweep speeds start, start + step, …, ≤ stop [m/s].
+    /// The sweep speeds start, start + step, …, ≤ stop [m/s] (a validated
+    /// case holds a valid grid, [`grid`]).
     pub fn speeds(&self) -> Vec<f64> {
         let [a, b, h] = self.flow.speeds;
-        speed_grid(a, b, h)
+        grid("flow.speeds", a, b, h).unwrap_or_default()
     }
 }
 
-/// `start, start + step, …` up to `stop` inclusive (to a rounding tolerance).
-pub fn speed_grid(start: f64, stop: f64, step: f64) -> Vec<f64> {
-    let n = ((stop - start) / step + 1e-9).floor() as usize + 1;
-    (0..n).map(|k| start + k as f64 * step).collect()
+/// Most values a grid ([`grid`]) may hold: speeds of a sweep, values of a
+/// study.
+pub const MAX_GRID_VALUES: usize = 100_000;
+
+/// `start, start + step, …` up to `stop` inclusive (to a rounding
+/// tolerance): the one grid of the interfaces (`flow.speeds`, `--speeds`,
+/// `--vary`). Errors name `key`: non-finite values, `step ≤ 0`,
+/// `stop < start`, or more than [`MAX_GRID_VALUES`] values.
+pub fn grid(key: &str, start: f64, stop: f64, step: f64) -> Result<Vec<f64>> {
+    if !(start.is_finite() && stop.is_finite() && step.is_finite()) {
+        return Err(Error::input(key, "START, STOP and STEP must be finite"));
+    }
+    if step <= 0.0 {
+        return Err(Error::input(
+            key,
+            format!("STEP must be positive, got {step}"),
+        ));
+    }
+    if stop < start {
+        return Err(Error::input(
+            key,
+            format!("STOP {stop} is below START {start}"),
+        ));
+    }
+    let count = ((stop - start) / step + 1e-9).floor() + 1.0;
+    if count.is_nan() || count > MAX_GRID_VALUES as f64 {
+        return Err(Error::input(
+            key,
+            format!("{count:.3e} values ({start}:{stop}:{step}); at most {MAX_GRID_VALUES}"),
+        ));
+    }
+    let n = count as usize;
+    Ok((0..n).map(|k| start + k as f64 * step).collect())
+}
+
+/// `START:STOP:STEP` (as given to `--speeds` or `--vary`) → [`grid`], the
+/// errors naming `key`.
+pub fn parse_grid(key: &str, text: &str) -> Result<Vec<f64>> {
+    let parts: Vec<&str> = text.split(':').collect();
+    if parts.len() != 3 {
+        return Err(Error::input(
+            key,
+            format!("expected START:STOP:STEP, got {text:?}"),
+        ));
+    }
+    let mut v = [0.0; 3];
+    for (k, p) in parts.iter().enumerate() {
+        v[k] = p
+            .trim()
+            .parse::<f64>()
+            .map_err(|_| Error::input(key, format!("{p:?} is not a number")))?;
+    }
+    grid(key, v[0], v[1], v[2])
 }
 
 /// Parse TOML text into a table; a syntax error names the line.

@@ -166,9 +166,47 @@ fn bad_override_syntax() {
 }
 
 #[test]
-fn speed_grid_is_inclusive() {
-    let s = speed_grid(5.0, 40.0, 0.25);
+fn grid_is_inclusive_and_bounded() {
+    let s = grid("flow.speeds", 5.0, 40.0, 0.25).unwrap();
     assert_eq!(s.len(), 141);
-    assert!((s[140] - 40.0).abs() < 1e-12);
-    assert_eq!(speed_grid(1.0, 1.0, 0.5), vec![1.0]);
+    assert_eq!(*s.last().unwrap(), 40.0);
+    assert_eq!(grid("k", 1.0, 1.0, 0.5).unwrap(), vec![1.0]);
+    for (a, b, h, why) in [
+        (5.0, 40.0, 1e-9, "at most"),
+        (5.0, 40.0, 0.0, "positive"),
+        (5.0, 4.0, 1.0, "below"),
+        (f64::NAN, 4.0, 1.0, "finite"),
+    ] {
+        let e = grid("--speeds", a, b, h).unwrap_err();
+        assert!(
+            e.is_input() && e.to_string().starts_with("--speeds: "),
+            "{e}"
+        );
+        assert!(e.to_string().contains(why), "{e}");
+    }
+    assert_eq!(parse_grid("--vary", "0:80:10").unwrap().len(), 9);
+    assert!(
+        parse_grid("--vary", "0:80")
+            .unwrap_err()
+            .to_string()
+            .contains("START:STOP:STEP")
+    );
+    assert!(
+        parse_grid("--vary", "0:x:1")
+            .unwrap_err()
+            .to_string()
+            .contains("\"x\"")
+    );
+}
+
+/// A case file's speed grid has the same bound as `--speeds` (one grid).
+#[test]
+fn case_speed_grid_is_bounded() {
+    let e = Case::duke()
+        .with_overrides(&[("flow.speeds".into(), "[5.0, 40.0, 1e-9]".into())])
+        .unwrap_err();
+    assert!(
+        e.to_string().starts_with("flow.speeds: ") && e.to_string().contains("at most"),
+        "{e}"
+    );
 }

@@ -105,10 +105,7 @@ pub fn mode_shape_3d(
                 .collect(),
             elements: c.mesh.elements.clone(),
             normal: nrm,
-            displacement: w
-                .iter()
-                .map(|&x| [x * nrm[0], x * nrm[1], x * nrm[2]])
-                .collect(),
+            displacement: w.iter().map(|&x| nrm * x).collect(),
             w,
             dw_dzeta,
             dw_deta,

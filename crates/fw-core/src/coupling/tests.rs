@@ -270,7 +270,7 @@ fn sampled_modes_match_nodal_shapes() {
             for i in 0..c.w.len() {
                 assert!((f.w[r][i] - c.w[i]).abs() < 1e-9 * scale);
                 let n = g.components[k].normal();
-                for (u, nd) in c.displacement[i].iter().zip(n) {
+                for (u, nd) in c.displacement[i].iter().zip(n.iter()) {
                     assert!((u - c.w[i] * nd).abs() < 1e-15);
                 }
             }

@@ -16,12 +16,12 @@ use rayon::prelude::*;
 
 pub mod flutter;
 pub use flutter::{
-    AeroBasis, FlutterModel, FlutterStudy, aero_basis, aero_operator, aero_report, flutter_model,
-    sample_modes, state_space, study_flutter, sweep, sweep_model,
+    AeroBasis, FlutterModel, aero_basis, aero_report, flutter_model, state_space, study_flutter,
+    sweep, sweep_model,
 };
 
 use crate::case::Case;
-use crate::coupling::{CouplingParams, SystemModes, synthesize};
+use crate::coupling::{CouplingParams, ModeShape3d, SystemModes, mode_shape_3d, synthesize};
 use crate::error::{Error, Result};
 use crate::geometry::Geometry;
 use crate::report::{ComponentModesReport, ModesReport, ModesStudyReport, SystemModesReport};
@@ -140,6 +140,21 @@ pub fn modes(case: &Case) -> Result<(Vec<PlateModes>, Option<SystemModes>, Modes
     };
     let rep = modes_report_from(case, &comps, sys.as_ref());
     Ok((comps, sys, rep))
+}
+
+/// System mode `r` (0-based) of `case` in 3-D, per component, from its
+/// component modes `comps` and system modes `system` (the shape export of
+/// `fw modes --shapes` and `foldwing_rs.modes(...).system.shape(r)`).
+///
+/// Errors: as [`crate::coupling::mode_shape_3d`] (a mode out of range is
+/// an input error).
+pub fn mode_shape(
+    case: &Case,
+    comps: &[PlateModes],
+    system: &SystemModes,
+    r: usize,
+) -> Result<ModeShape3d> {
+    mode_shape_3d(&Geometry::from_case(case), comps, system, r)
 }
 
 /// The case with `path` set to `value` (a float, or an integer where the

@@ -70,6 +70,8 @@ pub enum Support {
     Free,
 }
 
+crate::keyword::keyword_enum!(Support, "support", { Clamped => "clamped", Free => "free" });
+
 /// A trapezoidal, swept flat plate: everything the structure stage needs.
 ///
 /// Planform in the component frame: the inboard edge runs from (0, 0) to

@@ -1,5 +1,5 @@
 //! The fast path's local root search (Beyn's contour integral on the
-//! condensed Eq. 20, `Condensed::roots_in_disc`) against the dense
+//! condensed Eq. 20, `Condensed::contour_roots`) against the dense
 //! full-order eigenvalues of the same map, where the fast sweep needs it:
 //! the duke case at θ_C = 85° (Fig. 15's last angle), 5 m/s, with the air
 //! density at 0.171875 of the case's — a point of the start-up homotopy at
@@ -15,16 +15,15 @@
 //!   only at the 1e-10 level (Hall's α = 0.99, one per strip), whose
 //!   contour residues vanish in rounding.
 //! - The nearest-first choice the continuation makes from these searches
-//!   (`BranchSolver::assign_near`) is the dense one, for predictions at the
+//!   (`FastOrder::assign_near`) is the dense one, for predictions at the
 //!   structural roots and at the first branch's region.
 //!
 //! The reference is foldwing's own dense full-order solve (Eq. 20).
 
 use faer::c64;
-use fw_core::aeroelastic::continuation::BranchSolver;
-use fw_core::aeroelastic::sweep::RootSource;
-use fw_core::aeroelastic::transfer::{Condensed, LatticeTransfer};
-use fw_core::aeroelastic::{ExactOrder, FullOrder, Scheme, Solver, structural_roots};
+use fw_core::aeroelastic::condensed::{Condensed, coupling};
+use fw_core::aeroelastic::tracking::assign;
+use fw_core::aeroelastic::{FastOrder, FullOrder, RootSource, Scheme, Solver, structural_roots};
 use fw_core::case::Case;
 use fw_core::pipeline;
 
@@ -37,17 +36,15 @@ fn contour_roots_match_dense_eigenvalues() {
     let model = pipeline::flutter_model(&case, &system, &basis).unwrap();
     let (speed, air, rho) = (5.0, 0.171875, case.flow.density);
     let full = FullOrder {
-        pre: &model.pre,
+        lattice: &model.lattice,
         structure: &model.structure,
         density: rho,
         scheme: Scheme::Exact,
     };
     let dense = full.roots_with_air(speed, air).unwrap().lambda;
-    let exact = model.exact.as_ref().unwrap();
-    let coupling = exact
-        .coupling(&model.structure, speed, rho * air, Scheme::Exact)
-        .unwrap();
-    let t = Condensed::new(exact, coupling);
+    let exact = model.transfer.as_ref().unwrap();
+    let c = coupling(exact, &model.structure, speed, rho * air, Scheme::Exact).unwrap();
+    let t = Condensed::new(exact, c);
     let mut centers = structural_roots(&model.structure);
     centers.push(c64::new(-27.5, 0.0));
     let close = |a: c64, b: c64| (a - b).norm() <= 1e-7 * (b.norm() + 1.0);
@@ -57,7 +54,7 @@ fn contour_roots_match_dense_eigenvalues() {
         d.sort_by(|a, b| a.0.total_cmp(&b.0));
         let radius = 1.5 * d[3].0;
         let found = t
-            .roots_in_disc(c, radius)
+            .contour_roots(c, radius)
             .unwrap()
             .expect("a few roots, not too many to separate");
         assert!(
@@ -74,16 +71,16 @@ fn contour_roots_match_dense_eigenvalues() {
     }
     // The continuation's choice: predictions, the distance to the root
     // Newton finds from each (as at the deepest bisection level).
-    let solver = ExactOrder {
+    let solver = FastOrder {
         aero: exact,
         full: FullOrder {
-            pre: &model.pre,
+            lattice: &model.lattice,
             structure: &model.structure,
             density: rho,
             scheme: Scheme::Exact,
         },
     };
-    let newton = solver.solve(speed, air, &centers).unwrap();
+    let newton = solver.newton_roots(speed, air, &centers).unwrap();
     let within: Vec<f64> = newton
         .iter()
         .zip(&centers)
@@ -91,7 +88,7 @@ fn contour_roots_match_dense_eigenvalues() {
         .collect();
     let (roots, pick) = solver.assign_near(speed, air, &centers, &within).unwrap();
     let dense_roots = full.roots_with_air(speed, air).unwrap();
-    let dense_pick = fw_core::aeroelastic::sweep::assign(&centers, &dense_roots).unwrap();
+    let dense_pick = assign(&centers, &dense_roots).unwrap();
     for b in 0..centers.len() {
         let (a, e) = (roots.lambda[pick[b]], dense_roots.lambda[dense_pick[b]]);
         assert!(

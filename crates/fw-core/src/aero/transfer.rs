@@ -1,20 +1,17 @@
-//! The fast path's exact lattice transfer function: the wake's delay line
+//! The lattice transfer function G(z) with the wake's delay line
 //! eliminated in closed form, so that `G(z)` of the full-order lattice
 //! costs O((n_s + R) n_w + n_s³) per z (n_s strips, n_w wake elements)
 //! after an O(M³) factorisation of the wing's own influence block, with no
-//! model reduction and no reduction error.
+//! model reduction. The fast sweep of the aeroelastic stage evaluates it
+//! at every Newton step.
 //!
 //! In step units the lattice of Eq. (12) is `A Γ⁺ + B Γ = E u⁺` with the
 //! inputs `u = (ν̇, Uν)` and the outputs (Eq. 18 per ρU) `y = F₊Γ⁺ + F₋Γ`,
 //! so `y = H(z) u` with `H(z) = (zF₊ + F₋)(zA + B)⁻¹ z E`. Per strip s with
 //! total bound circulation `T_s = Σ_wing Γ`, the wake rows of `zA + B`
 //! (shedding, convection, Hall's last element with relaxation α) give the
-//! wake elements as multiples of `T_s`:
-//!
-//! ```text
-//!   Γ_wk = c_k(z) T_s,   c_1 = −(z − 1)/z,   c_k = c_{k−1}/z (1 < k < N),
-//!   c_N = c_{N−1}/(z − α)   (N = 1: c_1 = −(z − 1)/(z − α)).
-//! ```
+//! wake elements as multiples of `T_s`, `Γ_wk = c_k(z) T_s`
+//! ([`super::wake::wake_coefficients`]).
 //!
 //! The influence rows `K_ww Γ_wing + K_wk Γ_wake = E u` then become
 //! `z (K_ww + U(z) S) Γ_wing = z E u`, `U(z)_{:,s} = Σ_k c_k K_wk[:, w_k(s)]`,
@@ -27,28 +24,28 @@
 //! ```
 //!
 //! where `S V`, `F±V` are sums of the precomputed columns of `S J`, `F± J`
-//! weighted by `c_k`. The transfer function of the fast path is
-//! `G(z) = H(z) − D₀ − z D₁` (the feed-through of [`super::reduced`] lives
-//! in the structural blocks). Newton on the branch roots uses the
-//! Lancaster form on det T alone here (no pole terms, see
-//! [`LatticeTransfer::transfer`]): the characteristic polynomial of the
-//! full lattice has all n ≈ 10³ lattice roots, and outside their ring
-//! (|z| near 1, where the branches are) they add ≈ nΔt to its
-//! log-derivative, which dragged Newton away from roots it started within
-//! a few s⁻¹ of; det T divides them out.
+//! weighted by `c_k`. The transfer function is `G(z) = H(z) − D₀ − z D₁`
+//! with the feed-through `D₀ = F_g B_in`, `D₁ = F₊ B_in` (`B_in = A⁻¹[E_v,
+//! E_s]`, `F_g = F₊M_a + F₋`), which the aeroelastic stage folds into its
+//! structural blocks.
 
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
 
 use crate::error::{Error, Result};
 
-use super::state_space::{Precomputed, WakeLayout, modal_pair};
-use super::to_complex;
-use super::transfer::LatticeTransfer;
+use super::operator::{LatticeMap, WakeLayout, modal_pair};
+use super::wake::wake_coefficients;
 
-/// The full-order lattice with its wake eliminated (speed independent).
+/// A real matrix as a complex one.
+pub(crate) fn to_complex(m: &Mat<f64>) -> Mat<c64> {
+    Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0))
+}
+
+/// The full-order lattice transfer function with its wake eliminated
+/// (speed independent in step units).
 #[derive(Debug, Clone)]
-pub struct ExactAero {
+pub struct LatticeTransfer {
     /// Δx [m].
     pub panel_length: f64,
     /// Wing elements M.
@@ -91,8 +88,8 @@ fn stack_columns(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>) -> Vec<f64> {
 
 /// Whether the wake rows of A and B and the wake entries of E and F± are
 /// exactly those of the layout (see the module doc); the reason if not.
-fn check_layout(pre: &Precomputed, w: &WakeLayout) -> std::result::Result<(), String> {
-    let op = &pre.operator;
+fn check_layout(map: &LatticeMap, w: &WakeLayout) -> std::result::Result<(), String> {
+    let op = &map.operator;
     let n = op.A.nrows();
     let m = w.n_wing;
     // The wakes tile m..n strip by strip; each strip's wing lies in 0..m.
@@ -148,23 +145,23 @@ fn check_layout(pre: &Precomputed, w: &WakeLayout) -> std::result::Result<(), St
     Ok(())
 }
 
-impl ExactAero {
-    /// Eliminate the wake of the lattice in `pre` (needs its delay-line
+impl LatticeTransfer {
+    /// Eliminate the wake of the lattice in `map` (needs its delay-line
     /// layout): one LU of the wing block K_ww (M × M) and the products of
     /// the module doc.
     ///
     /// Errors: [`Error::Input`] if the operator carries no layout or its
     /// wake rows are not that layout's delay line; [`Error::Singular`] for a
     /// singular K_ww.
-    pub fn new(pre: &Precomputed) -> Result<Self> {
-        let op = &pre.operator;
+    pub fn new(map: &LatticeMap) -> Result<Self> {
+        let op = &map.operator;
         let w = op.wake.as_ref().ok_or_else(|| {
             Error::input(
                 "aero operator",
                 "no wake layout (an operator not built from a lattice has no delay line to eliminate)",
             )
         })?;
-        check_layout(pre, w).map_err(|why| Error::input("aero operator", why))?;
+        check_layout(map, w).map_err(|why| Error::input("aero operator", why))?;
         let (n, m) = (op.A.nrows(), w.n_wing);
         let nw = n - m;
         let ns = w.strips.len();
@@ -205,9 +202,9 @@ impl ExactAero {
         let FJp = Fp * &J;
         let FJm = Fm * &J;
         let Z = stack_columns(&SJ, &FJp, &FJm);
-        let Bin = pre.input_map();
-        Ok(ExactAero {
-            panel_length: pre.panel_length,
+        let Bin = map.input_map();
+        Ok(LatticeTransfer {
+            panel_length: map.panel_length,
             n_wing: m,
             n_wake: nw,
             strips: w
@@ -222,14 +219,14 @@ impl ExactAero {
             SX,
             PXp: Fp * &X,
             PXm: Fm * &X,
-            D0: &pre.Fg * &Bin,
+            D0: &map.Fg * &Bin,
             D1: &op.F_next * &Bin,
         })
     }
 
     /// The same lattice in new modal coordinates ν, `q = T ν` (T: N × R):
     /// inputs through `diag(T, T)`, outputs through Tᵀ; nothing refactored.
-    pub fn project(&self, T: &Mat<f64>) -> Result<ExactAero> {
+    pub fn project(&self, T: &Mat<f64>) -> Result<LatticeTransfer> {
         let N = self.D0.nrows();
         if T.nrows() != N {
             return Err(Error::input(
@@ -246,7 +243,7 @@ impl ExactAero {
             Mat::<f64>::from_fn(nr, self.n_wake, |i, e| self.Z[e * rows + r0 + i])
         };
         let Z = stack_columns(&part(0, ns), &(Tt * part(ns, N)), &(Tt * part(ns + N, N)));
-        Ok(ExactAero {
+        Ok(LatticeTransfer {
             panel_length: self.panel_length,
             n_wing: self.n_wing,
             n_wake: self.n_wake,
@@ -274,29 +271,20 @@ impl ExactAero {
         let R = self.D0.nrows();
         let rows = self.z_rows;
         let one = c64::new(1.0, 0.0);
-        let alpha = c64::new(self.relaxation, 0.0);
         // [S V; F₊V; F₋V] and its z-derivative, column s from strip s
         // (real and imaginary parts accumulated apart: c_k times real columns).
         let mut V = Mat::<c64>::zeros(rows, ns);
         let mut Vd = Mat::<c64>::zeros(rows, ns);
-        let (wz, wa) = (one / z, one / (z - alpha));
         let mut acc = vec![0.0; 4 * rows];
         for (s, &(col0, nk)) in self.strips.iter().enumerate() {
-            let (mut c, mut cd) = if nk == 1 {
-                (-(z - one) * wa, -(one - alpha) * wa * wa)
-            } else {
-                (-(z - one) * wz, -wz * wz)
-            };
             acc.fill(0.0);
             let (vr, rest) = acc.split_at_mut(rows);
             let (vi, rest) = rest.split_at_mut(rows);
             let (dr, di) = rest.split_at_mut(rows);
-            for k in 0..nk {
-                if k > 0 {
-                    let w = if k + 1 == nk { wa } else { wz };
-                    cd = cd * w - c * w * w;
-                    c *= w;
-                }
+            for (k, (c, cd)) in wake_coefficients(z, nk, self.relaxation)
+                .into_iter()
+                .enumerate()
+            {
                 let col = &self.Z[(col0 + k) * rows..(col0 + k + 1) * rows];
                 let sums = vr
                     .iter_mut()
@@ -343,8 +331,11 @@ impl ExactAero {
     }
 }
 
-impl LatticeTransfer for ExactAero {
-    fn transfer(&self, z: c64) -> (Mat<c64>, Mat<c64>, Option<c64>) {
+impl LatticeTransfer {
+    /// `G(z) = H(z) − D₀ − z D₁` and `dG/dz` (R × 2R each, from the inputs
+    /// `(ν̇, Uν)` to the generalized forces per ρU, in step units; module
+    /// doc).
+    pub fn transfer(&self, z: c64) -> (Mat<c64>, Mat<c64>) {
         let (mut H, mut Hd) = self.full_transfer(z);
         for j in 0..H.ncols() {
             for i in 0..H.nrows() {
@@ -352,23 +343,19 @@ impl LatticeTransfer for ExactAero {
                 Hd[(i, j)] -= self.D1[(i, j)];
             }
         }
-        (H, Hd, None)
-    }
-
-    fn feedthrough(&self) -> (&Mat<f64>, &Mat<f64>, f64) {
-        (&self.D0, &self.D1, self.panel_length)
+        (H, Hd)
     }
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
-    use crate::aeroelastic::state_space::{AeroOperator, WakeStrip};
+    use crate::aero::operator::{AeroOperator, WakeStrip};
 
     /// A small lattice-shaped operator: strips of 3 and 2 wing elements with
     /// wakes of 4 and 1 elements (the N = 1 special case), random influence
     /// rows, α = 0.9, inputs and forces on the wing only.
-    fn delay_line_operator() -> AeroOperator {
+    pub(crate) fn delay_line_operator() -> AeroOperator {
         let h = |i: usize, j: usize, s: u64| {
             let x = ((i * 7919 + j * 104_729) as u64 ^ s).wrapping_mul(0x9E37_79B9_7F4A_7C15);
             ((x >> 11) as f64 / (1u64 << 53) as f64) - 0.5
@@ -425,7 +412,7 @@ mod tests {
     }
 
     /// `G(z) = F_g (zI − M_a)⁻¹ M_a B_in` densely.
-    fn dense_transfer(pre: &Precomputed, z: c64) -> Mat<c64> {
+    fn dense_transfer(pre: &LatticeMap, z: c64) -> Mat<c64> {
         let n = pre.n_gamma();
         let zM = Mat::<c64>::from_fn(n, n, |i, j| {
             let d = if i == j { z } else { c64::new(0.0, 0.0) };
@@ -440,9 +427,9 @@ mod tests {
     /// full-order ones (and survive a modal projection).
     #[test]
     fn eliminated_wake_matches_dense_lattice() {
-        let pre = Precomputed::new(&delay_line_operator()).unwrap();
+        let pre = LatticeMap::new(&delay_line_operator()).unwrap();
         let T = Mat::<f64>::from_fn(2, 2, |i, j| [[0.8, 0.3], [-0.2, 1.1]][i][j]);
-        let exact = ExactAero::new(&pre).unwrap();
+        let exact = LatticeTransfer::new(&pre).unwrap();
         for (x, p) in [
             (exact.clone(), pre.clone()),
             (exact.project(&T).unwrap(), pre.project(&T).unwrap()),
@@ -453,7 +440,7 @@ mod tests {
                 c64::new(1.0, 0.0),
                 c64::new(0.4, -0.1),
             ] {
-                let (G, Gd, _) = x.transfer(z);
+                let (G, Gd) = x.transfer(z);
                 let Gf = dense_transfer(&p, z);
                 let h = 1e-6;
                 let Gp = dense_transfer(&p, z + h);
@@ -473,9 +460,9 @@ mod tests {
     fn wrong_layout_is_an_input_error() {
         let mut op = delay_line_operator();
         op.B[(6, 5)] = -0.5;
-        let err = ExactAero::new(&Precomputed::new(&op).unwrap()).unwrap_err();
+        let err = LatticeTransfer::new(&LatticeMap::new(&op).unwrap()).unwrap_err();
         assert!(err.to_string().contains("wake row 6"), "{err}");
         op.wake = None;
-        assert!(ExactAero::new(&Precomputed::new(&op).unwrap()).is_err());
+        assert!(LatticeTransfer::new(&LatticeMap::new(&op).unwrap()).is_err());
     }
 }

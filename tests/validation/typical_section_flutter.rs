@@ -35,10 +35,10 @@
 
 #![allow(non_snake_case)] // matrices named as in the equations (M, K, T)
 
-use fw_core::aero::{AeroModel, ModalSamples};
-use fw_core::aeroelastic::{Precomputed, Scheme, Structure, TrackParams, sweep_full};
+use fw_core::aero::{AeroModel, AeroOperator, LatticeMap, ModalSamples};
+use fw_core::aeroelastic::{Scheme, Structure, TrackParams, sweep_full};
 use fw_core::case::Case;
-use fw_core::pipeline::aero_operator;
+use fw_core::report::InstabilityKind;
 
 type C = (f64, f64); // complex as (re, im)
 fn cm(a: C, b: C) -> C {
@@ -239,7 +239,7 @@ support = "clamped"
         (h - (p[0] - x_ea) * al, -al)
     });
     let disc_sys = aero.discrete_system(&samples).unwrap();
-    let pre = Precomputed::new(&aero_operator(&disc_sys, &aero.lattice)).unwrap();
+    let pre = LatticeMap::new(&AeroOperator::new(&disc_sys, &aero.lattice)).unwrap();
     let structure = Structure {
         omega: lam.iter().map(|l| l.sqrt()).collect(),
         damping_ratio: 0.0,
@@ -256,7 +256,7 @@ support = "clamped"
     )
     .unwrap();
     let crit = res.critical.expect("the section flutters in 4–10 m/s");
-    assert_eq!(crit.kind, "flutter");
+    assert_eq!(crit.kind, InstabilityKind::Flutter);
     (crit.speed, crit.frequency_hz)
 }
 

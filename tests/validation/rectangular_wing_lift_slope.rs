@@ -46,7 +46,7 @@ fn rectangular_cl_alpha(aspect: f64) -> f64 {
             span: semi,
             le_sweep: 0.0,
             fold_angle: 0.0,
-            origin: [0.0; 3],
+            origin: [0.0; 3].into(),
             rotation: rotation_x(0.0),
         }],
         hinges: vec![],

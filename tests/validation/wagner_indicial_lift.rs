@@ -43,7 +43,7 @@ pub fn high_aspect_ratio_wing(m: usize, wake_chords: f64, alpha_wake: f64) -> Ae
             span: *span,
             le_sweep: 0.0,
             fold_angle: 0.0,
-            origin: [0.0, y, 0.0],
+            origin: [0.0, y, 0.0].into(),
             rotation: rotation_x(0.0),
         });
         y += span;

@@ -79,6 +79,7 @@
 use fw_core::aeroelastic::{Scheme, Solver};
 use fw_core::case::Case;
 use fw_core::pipeline;
+use fw_core::report::{CrossingKind, InstabilityKind};
 
 /// Nastran SOL 145 flutter speed [m/s] (interpolated, see the header).
 const U_F_REF: f64 = 16.60;
@@ -140,7 +141,7 @@ fn grid(start: f64, stop: f64, step: f64) -> Vec<f64> {
 
 /// The sweep of the plate case with `chordwise` panels over `lo..=hi` m/s
 /// by 1 m/s.
-fn sweep(chordwise: usize, lo: f64, hi: f64, solver: Solver) -> fw_core::aeroelastic::SweepResult {
+fn sweep(chordwise: usize, lo: f64, hi: f64, solver: Solver) -> fw_core::report::SweepResult {
     pipeline::sweep(
         &plate(chordwise, 18, 6),
         &grid(lo, hi, 1.0),
@@ -168,11 +169,11 @@ fn osu_thin_plate_flutter_matches_nastran() {
         crit.frequency_hz,
         100.0 * rel(crit.frequency_hz, F_F_REF)
     );
-    assert_eq!(crit.kind, "flutter");
+    assert_eq!(crit.kind, InstabilityKind::Flutter);
     let onset = fine
         .flutter
         .iter()
-        .find(|p| p.kind == "onset" && p.speed == crit.speed)
+        .find(|p| p.kind == CrossingKind::Onset && p.speed == crit.speed)
         .expect("the critical point is a flutter onset");
     assert_eq!(onset.branch, 1, "flutter of the first-torsion branch");
     assert!(
@@ -191,7 +192,7 @@ fn osu_thin_plate_flutter_matches_nastran() {
     let c = coarse
         .flutter
         .iter()
-        .find(|p| p.kind == "onset" && p.branch == 1)
+        .find(|p| p.kind == CrossingKind::Onset && p.branch == 1)
         .expect("coarse flutter onset of the torsion branch");
     let du = rel(crit.speed, c.speed);
     let df = rel(crit.frequency_hz, c.frequency_hz);

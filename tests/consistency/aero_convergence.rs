@@ -47,7 +47,7 @@ fn test_modes(m: &AeroModel) -> ModalSamples {
     let mut s = ModalSamples::default();
     let xp = 0.25 * m.reference_chord;
     for r in 0..3 {
-        let mode = |p: [f64; 3], nz: f64| -> (f64, f64) {
+        let mode = |p: fw_core::geometry::Vec3, nz: f64| -> (f64, f64) {
             match r {
                 0 => (nz, 0.0),
                 1 => (-(p[0] - xp) * nz, -nz),

@@ -33,7 +33,7 @@ fn swept(m: usize, strips: usize) -> AeroModel {
             span: semi,
             le_sweep: 45f64.to_radians(),
             fold_angle: 0.0,
-            origin: [0.0; 3],
+            origin: [0.0; 3].into(),
             rotation: rotation_x(0.0),
         }],
         hinges: vec![],

@@ -1,40 +1,16 @@
 //! End-to-end tests of `fw modes` (system modes, `--shapes`) and `fw study
 //! --quantity modes`, running the real binary.
-//!
-//! Locating the binary: `env!("CARGO_BIN_EXE_fw")` exists only for tests
-//! of the package that owns the binary (fw-cli), and a binary cannot be a
-//! dev-dependency. Cargo puts every binary of a workspace build in the
-//! profile directory (`<target>/<profile>/fw`) and this test executable in
-//! `<target>/<profile>/deps/`, so the binary is found next to the parent of
-//! `std::env::current_exe()` — whatever `CARGO_TARGET_DIR` and profile are
-//! in use. `FW_BIN` overrides it. `cargo test --workspace` builds `fw`
-//! first; with `-p fw-tests` alone, build it (`cargo build [--release]
-//! --bin fw`) beforehand — the test says so if it is missing.
 
-use std::path::PathBuf;
 use std::process::{Command, Output};
 
 use fw_core::case::Case;
 use fw_core::pipeline;
 
-fn fw_bin() -> PathBuf {
-    if let Ok(p) = std::env::var("FW_BIN") {
-        return PathBuf::from(p);
-    }
-    let exe = std::env::current_exe().unwrap();
-    let profile_dir = exe.parent().and_then(|d| d.parent()).unwrap();
-    let bin = profile_dir.join(format!("fw{}", std::env::consts::EXE_SUFFIX));
-    assert!(
-        bin.exists(),
-        "{} not found: build it with `cargo build --release --bin fw` (same target dir and \
-         profile as the tests) or set FW_BIN",
-        bin.display()
-    );
-    bin
-}
-
 fn fw(args: &[&str]) -> Output {
-    Command::new(fw_bin()).args(args).output().unwrap()
+    Command::new(env!("CARGO_BIN_EXE_fw"))
+        .args(args)
+        .output()
+        .unwrap()
 }
 
 fn stdout(o: &Output) -> String {

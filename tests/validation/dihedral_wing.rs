@@ -63,7 +63,7 @@ fn avl_wing_cl(z_tip: f64, chordwise: usize, strips: usize) -> (f64, f64) {
             span,
             le_sweep: (x_tip / span).atan(),
             fold_angle: fold,
-            origin: [0.0; 3],
+            origin: [0.0; 3].into(),
             rotation: rotation_x(fold),
         }],
         hinges: vec![],

@@ -1,23 +1,21 @@
-//! Issue 7's accuracy requirement for the fast paths: on the duke case, a
-//! hump-mode configuration (θ_C = 30°, docs/flutter_validation.md) and a
-//! large fold angle (θ_B = 70°, the paper's Fig. 14 configuration), the
-//! critical flutter and divergence speeds equal the dense full-order
-//! sweep's to 0.01 m/s, every flutter point's error estimate covers its
-//! actual difference, and the branch roots agree to 0.1 %
-//! (|λ_fast − λ_full| / |λ_full| at every grid speed).
-//!
-//! The default fast path (Newton continuation on the full-order lattice
-//! with its wake eliminated) has no model error, so its branch roots are
-//! held to 1e-8 instead (Newton and eigen-solver rounding, ≈ 1e-12 seen);
-//! the reduced path (balanced truncation, `Solver::Reduced`) to the
-//! issue's 0.1 % on the duke case.
+//! The fast path against the dense full-order path: on the duke case, a
+//! hump-mode configuration (θ_C = 30°, docs/flutter_validation.md) and
+//! large fold angles (θ_B = 70°, the paper's Fig. 14 configuration, and
+//! 85°), the critical flutter and divergence speeds equal the dense
+//! full-order sweep's to 0.01 m/s, every flutter point's error estimate
+//! covers its actual difference, and the branch roots agree to 1e-8
+//! (|λ_fast − λ_full| / |λ_full| at every grid speed): the fast path
+//! (Newton continuation on the full-order lattice through its transfer
+//! function) has no model error, only Newton and eigen-solver rounding
+//! (≈ 1e-12 seen).
 //!
 //! The reference is foldwing's own dense full-order sweep (the paper's
 //! per-speed eigenproblem of Eq. 20), not a published value.
 
-use fw_core::aeroelastic::{Scheme, Solver, SweepResult};
+use fw_core::aeroelastic::{Scheme, Solver};
 use fw_core::case::Case;
 use fw_core::pipeline::{self, FlutterModel};
+use fw_core::report::{CrossingKind, SweepResult};
 
 fn both(solver: Solver, overrides: &[(&str, &str)], speeds: &[f64]) -> (SweepResult, SweepResult) {
     let ov: Vec<(String, String)> = overrides
@@ -32,23 +30,22 @@ fn both(solver: Solver, overrides: &[(&str, &str)], speeds: &[f64]) -> (SweepRes
     let rho = case.flow.density;
     let fast = pipeline::sweep_model(&model, rho, speeds, Scheme::Exact, &|_| {}).unwrap();
     let full_model = FlutterModel {
-        rom: None,
-        exact: None,
+        transfer: None,
         ..model
     };
     let full = pipeline::sweep_model(&full_model, rho, speeds, Scheme::Exact, &|_| {}).unwrap();
     (fast, full)
 }
 
-fn assert_agree(name: &str, fast: &SweepResult, full: &SweepResult, solver: &str, branch_tol: f64) {
-    assert_points_agree(name, fast, full, solver);
+fn assert_agree(name: &str, fast: &SweepResult, full: &SweepResult, branch_tol: f64) {
+    assert_points_agree(name, fast, full);
     assert_branches_agree(name, fast, full, branch_tol);
 }
 
 /// Flutter points, divergence and critical speed.
-fn assert_points_agree(name: &str, fast: &SweepResult, full: &SweepResult, solver: &str) {
-    assert_eq!(fast.solver, solver);
-    assert_eq!(full.solver, "full");
+fn assert_points_agree(name: &str, fast: &SweepResult, full: &SweepResult) {
+    assert_eq!(fast.solver, Solver::Fast);
+    assert_eq!(full.solver, Solver::Full);
     assert_eq!(
         fast.flutter.len(),
         full.flutter.len(),
@@ -112,15 +109,7 @@ fn fast_matches_full_duke() {
     let speeds: Vec<f64> = (0..=35).map(|k| 5.0 + k as f64).collect();
     let (fast, full) = both(Solver::Fast, &[], &speeds);
     assert!(fast.critical.is_some());
-    assert_agree("duke", &fast, &full, "fast", 1e-8);
-}
-
-#[test]
-fn reduced_matches_full_duke() {
-    let speeds: Vec<f64> = (0..=35).map(|k| 5.0 + k as f64).collect();
-    let (fast, full) = both(Solver::Reduced, &[], &speeds);
-    assert!(fast.critical.is_some());
-    assert_agree("duke (reduced)", &fast, &full, "reduced", 1e-3);
+    assert_agree("duke", &fast, &full, 1e-8);
 }
 
 #[test]
@@ -128,18 +117,18 @@ fn fast_matches_full_hump_theta_c_30() {
     let speeds: Vec<f64> = (0..=20).map(|k| 30.0 + 0.5 * k as f64).collect();
     let (fast, full) = both(Solver::Fast, &[("C.fold_angle", "30.0")], &speeds);
     assert!(
-        fast.flutter.iter().any(|f| f.kind == "offset"),
+        fast.flutter.iter().any(|f| f.kind == CrossingKind::Offset),
         "{:?}",
         fast.flutter
     );
-    assert_agree("theta_C = 30", &fast, &full, "fast", 1e-8);
+    assert_agree("theta_C = 30", &fast, &full, 1e-8);
 }
 
 #[test]
 fn fast_matches_full_large_fold_theta_b_70() {
     let speeds: Vec<f64> = (0..=35).map(|k| 5.0 + k as f64).collect();
     let (fast, full) = both(Solver::Fast, &[("B.fold_angle", "70.0")], &speeds);
-    assert_agree("theta_B = 70", &fast, &full, "fast", 1e-8);
+    assert_agree("theta_B = 70", &fast, &full, 1e-8);
 }
 
 /// Fig. 13's last angle: the continuation needs its local root searches
@@ -148,7 +137,7 @@ fn fast_matches_full_large_fold_theta_b_70() {
 fn fast_matches_full_large_fold_theta_b_85() {
     let speeds: Vec<f64> = (0..=35).map(|k| 5.0 + k as f64).collect();
     let (fast, full) = both(Solver::Fast, &[("B.fold_angle", "85.0")], &speeds);
-    assert_agree("theta_B = 85", &fast, &full, "fast", 1e-8);
+    assert_agree("theta_B = 85", &fast, &full, 1e-8);
 }
 
 /// Fig. 15's last angle: a tracked branch (the second) is real and
@@ -164,5 +153,5 @@ fn fast_matches_full_divergence_theta_c_85() {
     let speeds: Vec<f64> = (0..=35).map(|k| 5.0 + k as f64).collect();
     let (fast, full) = both(Solver::Fast, &[("C.fold_angle", "85.0")], &speeds);
     assert!(fast.divergence.is_some());
-    assert_points_agree("theta_C = 85", &fast, &full, "fast");
+    assert_points_agree("theta_C = 85", &fast, &full);
 }

@@ -99,7 +99,7 @@ fn wing(m: usize, wake_chords: f64) -> AeroModel {
             span: *span,
             le_sweep: 0.0,
             fold_angle: 0.0,
-            origin: [0.0, y, 0.0],
+            origin: [0.0, y, 0.0].into(),
             rotation: rotation_x(0.0),
         });
         y += span;

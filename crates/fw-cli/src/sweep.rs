@@ -2,44 +2,66 @@
 //! CSV output. Parses and prints only; the work is `fw_core::pipeline`.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use fw_core::Error;
-use fw_core::aeroelastic::SweepResult;
+use clap::Args;
+use fw_core::case::parse_grid;
+use fw_core::report::SweepResult;
+use fw_core::{Error, pipeline};
 
-/// `START:STOP:STEP` → the speed grid [m/s] (the key is named in errors).
-pub fn parse_range(key: &str, arg: &str) -> Result<Vec<f64>, Error> {
-    let parts: Vec<&str> = arg.split(':').collect();
-    if parts.len() != 3 {
-        return Err(Error::input(
-            key,
-            format!("expected START:STOP:STEP, got {arg:?}"),
-        ));
-    }
-    let mut v = [0.0; 3];
-    for (k, p) in parts.iter().enumerate() {
-        v[k] = p
-            .trim()
-            .parse::<f64>()
-            .map_err(|_| Error::input(key, format!("{p:?} is not a number")))?;
-        if !v[k].is_finite() {
-            return Err(Error::input(key, format!("{p:?} is not finite")));
+use crate::common::{CaseArgs, SolveArgs, print_json, progress_bar};
+
+/// `fw sweep [CASE] [--speeds START:STOP:STEP] [--set …] [--json] [--csv FILE]`.
+#[derive(Args)]
+pub struct SweepCmd {
+    #[command(flatten)]
+    input: CaseArgs,
+    /// Speeds START:STOP:STEP [m/s] (stop inclusive); default the
+    /// case's flow.speeds.
+    #[arg(long, value_name = "START:STOP:STEP")]
+    speeds: Option<String>,
+    #[command(flatten)]
+    solve: SolveArgs,
+    /// Print one JSON document on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Also write the branches as CSV: speed_m_s, damping_1_s_b1,
+    /// frequency_hz_b1, … (damping Re λ [1/s], frequency [Hz]).
+    #[arg(long, value_name = "FILE")]
+    csv: Option<PathBuf>,
+}
+
+impl SweepCmd {
+    pub fn run(self) -> Result<(), Error> {
+        let case = self.input.load()?;
+        let speeds = match &self.speeds {
+            Some(s) => parse_grid("--speeds", s)?,
+            None => case.speeds(),
+        };
+        let bar = progress_bar(speeds.len() as u64, "sweep");
+        let res = pipeline::sweep(&case, &speeds, self.solve.solver, self.solve.scheme, &|n| {
+            bar.inc(n as u64)
+        })?;
+        bar.finish_and_clear();
+        if let Some(path) = &self.csv {
+            write_csv(path, &res)?;
         }
+        if self.json {
+            return print_json(&res);
+        }
+        println!("{}", case.title);
+        println!(
+            "Eigen-sweep ({} solver, aerodynamic order {}): damping g = Re λ [1/s], frequency f [Hz] per branch",
+            res.solver, res.aero_order
+        );
+        print!("{}", table(&res));
+        Ok(())
     }
-    let [a, b, h] = v;
-    if h <= 0.0 || b < a {
-        return Err(Error::input(key, "needs STEP > 0 and STOP ≥ START"));
-    }
-    let n = ((b - a) / h + 1e-9).floor() as usize + 1;
-    if n > 100_000 {
-        return Err(Error::input(key, format!("{n} values is too many")));
-    }
-    Ok((0..n).map(|k| a + k as f64 * h).collect())
 }
 
 /// The human-readable sweep: one row per speed, damping [1/s] and frequency
 /// [Hz] per branch, then the flutter and divergence summary.
-pub fn table(r: &SweepResult) -> String {
+fn table(r: &SweepResult) -> String {
     let mut out = String::new();
     use std::fmt::Write as _;
     let _ = write!(out, "{:>8}", "U [m/s]");
@@ -62,7 +84,7 @@ pub fn table(r: &SweepResult) -> String {
         let _ = writeln!(
             out,
             "flutter {:<6} branch {:>2}: U = {:.2} m/s, f = {:.2} Hz",
-            f.kind,
+            f.kind.as_str(),
             f.branch + 1,
             f.speed,
             f.frequency_hz
@@ -88,7 +110,7 @@ pub fn table(r: &SweepResult) -> String {
 }
 
 /// Write the sweep as CSV: `speed_m_s, damping_1_s_b1, frequency_hz_b1, …`.
-pub fn write_csv(path: &Path, r: &SweepResult) -> Result<(), Error> {
+fn write_csv(path: &Path, r: &SweepResult) -> Result<(), Error> {
     let io =
         |e: std::io::Error| Error::input(path.display().to_string(), format!("cannot write: {e}"));
     let mut f = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);

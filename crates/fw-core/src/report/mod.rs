@@ -1,9 +1,20 @@
 //! Report stage: the result types behind the CLI's JSON and tables and the
-//! Python objects (design.md §3). Plain serde data, no physics.
+//! Python objects (design.md §3), gathered in one place. Plain serde data,
+//! no physics.
+//!
+//! - this module: `fw modes` and the modes study;
+//! - [`sweep`]: sweeps and flutter studies.
 
 use serde::Serialize;
 
 use crate::structure::Support;
+
+pub mod sweep;
+
+pub use sweep::{
+    Branch, Critical, CrossingKind, Divergence, FlutterPoint, FlutterStudy, InstabilityKind,
+    SweepResult,
+};
 
 /// `fw modes`: component modes (and system modes once coupled).
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -1,58 +1,52 @@
-//! The fast path's per-speed work: Eq. (20) condensed onto the 2R
-//! structural coordinates, and Newton's method on the roots of the
-//! branches. The lattice enters only through its transfer function G(z)
-//! ([`LatticeTransfer`]): exact, with the wake eliminated
-//! ([`super::wake_elimination`], the default), or reduced
-//! ([`super::reduced`]).
+//! The fast path's per-speed system: Eq. (20) condensed onto the 2R
+//! structural coordinates, and the root finders on it. The lattice enters
+//! only through its transfer function G(z) ([`LatticeTransfer`], the wake
+//! eliminated in closed form).
 //!
 //! Eliminating the lattice state ξ from `z (ξ, x) = S (ξ, x)`:
 //!
 //! ```text
 //!   T(z) x = 0,   T(z) = z I − X_x − K G(z) S_U,
-//!   G(z) = F_g (zI − M_a)⁻¹ M_a B_in          (exact),
-//!        = Σ_k (C_r V)_k (V⁻¹ B_r)_k / (z − p_k)  (reduced, r poles p_k),
+//!   G(z) = F_g (zI − M_a)⁻¹ M_a B_in,
 //! ```
 //!
-//! and `det(zI − S) = det(zI − M) · det T(z)` (M the lattice's one-step
-//! map): away from the lattice's own roots, the roots of the 2R × 2R matrix
-//! function T are exactly the eigenvalues of S, and G is the same
-//! speed-independent object at every airspeed (in step units). A branch
-//! root by Newton from the previous speed's root then costs a few
-//! evaluations of G instead of the O((n + 2R)³) dense eigenproblem.
+//! with the structural blocks of [`coupling`]: `(I − ρU G D₁ S_U) x⁺ =
+//! (Φ + ρU G D₀ S_U) x + ρU G y_lag`, `S_U = diag(I, U I)`, D₀, D₁ the
+//! lattice's feed-through. `det(zI − S) = det(zI − M_a) · det T(z)`: away
+//! from the lattice's own roots, the roots of the 2R × 2R matrix function T
+//! are exactly the eigenvalues of S, and G is the same speed-independent
+//! object at every airspeed (in step units). A branch root by Newton from
+//! the previous speed's root then costs a few evaluations of G instead of
+//! the O((n + 2R)³) dense eigenproblem.
 //!
-//! - Newton through T (Lancaster's trace form):
-//!   `δλ = −1 / (Δt z (tr(T(z)⁻¹ T'(z)) + Σ_k 1/(z − p_k)))`, quadratic
-//!   for a simple root, with the pole terms for the reduced lattice only:
-//!   there they cancel the poles of det T (Newton on the characteristic
-//!   polynomial), so a root among the r lag poles is not thrown off by a
-//!   nearby pole; for the exact lattice the n ≈ 10³ roots of that
-//!   polynomial would bias the step (see [`super::wake_elimination`]).
-//! - Divergence: `sign det(I − S) = (−1)^(number of real z > 1)` (complex
-//!   pairs and real z < 1 contribute positive factors); the lattice is
-//!   stable, so `det(I − M) > 0` and a real root has crossed z = 1
-//!   exactly when `det T(1) < 0`.
-//! - The full-order root near a reduced one ([`Condensed::full_root`]):
-//!   `T_full(z) = T(z) − K (G_full(z) − G(z)) S_U` with the exact lattice
-//!   transfer function of [`super::hessenberg`]; the two-sided Rayleigh
-//!   functional `uᴴ T_full(z(λ)) v = 0` with the reduced model's null
-//!   vectors u, v is solved for λ by Newton with the reduced T' (one O(n²)
-//!   Hessenberg solve per iteration). Its error is second order in the
-//!   null-vector errors, so it reproduces the full-order eigenvalue to far
-//!   below the reduction error without a full-order eigen-solve.
+//! Root finders:
+//! - [`Condensed::newton`]: Newton through T (Lancaster's trace form)
+//!   `δλ = −1 / (Δt z tr(T(z)⁻¹ T'(z)))`, quadratic for a simple root; on
+//!   det T alone, since the characteristic polynomial of the full lattice
+//!   has all n ≈ 10³ lattice roots, and outside their ring (|z| near 1,
+//!   where the branches are) they add ≈ nΔt to its log-derivative;
+//! - [`Condensed::newton_deflated`]: the same on `det T / Π (λ − λ_j)`, a
+//!   root other than known ones; [`Condensed::neighbour`] uses it;
+//! - [`Condensed::contour_roots`]: every root in a disc, by Beyn's
+//!   contour integral;
+//! - [`Condensed::divergent`]: `sign det(I − S) = (−1)^(number of real
+//!   z > 1)` (complex pairs and real z < 1 contribute positive factors);
+//!   the lattice is stable, so `det(I − M_a) > 0` and a real root has
+//!   crossed z = 1 exactly when `det T(1) < 0`.
 
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
 
 use crate::error::{Error, Result};
 
+use crate::aero::LatticeTransfer;
+use crate::aero::transfer::to_complex;
+
 use super::discretize::Scheme;
-use super::hessenberg::HessenbergAero;
-use super::reduced::{Coupling, ReducedAero, coupling};
-use super::state_space::Structure;
-use super::to_complex;
+use super::structure::{StructuralBlocks, Structure};
 
 /// Newton iterations allowed for one root.
-const MAX_ITERATIONS: usize = 30;
+pub(crate) const MAX_ITERATIONS: usize = 30;
 /// Relative step |δλ| / (|λ| + 1 s⁻¹) at which Newton has converged.
 const TOLERANCE: f64 = 1e-11;
 /// Quadrature points on the circle of [`Condensed::roots_in_disc`].
@@ -71,71 +65,94 @@ pub struct BranchRoot {
     pub iterations: usize,
 }
 
-/// A lattice transfer function `G(z)` (R × 2R from the inputs `(ν̇, Uν)` to
-/// the generalized forces per ρU, feed-through removed, in step units):
-/// the reduced pole–residue form ([`ReducedAero`]) or the exact one with
-/// the wake eliminated ([`super::wake_elimination::ExactAero`]).
-pub trait LatticeTransfer: Sync {
-    /// `G(z)`, `dG/dz` and, where Newton should run on the characteristic
-    /// polynomial rather than on det T, the pole sum `Σ_k 1/(z − p_k)` of
-    /// the lattice's own one-step map (see [`Condensed::newton_deflated`]).
-    fn transfer(&self, z: c64) -> (Mat<c64>, Mat<c64>, Option<c64>);
-
-    /// The feed-through `D₀ = F_g B_in`, `D₁ = F₊ B_in` (R × 2R) and the
-    /// element size Δx [m].
-    fn feedthrough(&self) -> (&Mat<f64>, &Mat<f64>, f64);
-
-    /// The structural blocks of the coupled map at `speed` [m/s] and
-    /// `density` [kg/m³] ([`super::reduced::coupling`]).
-    fn coupling(
-        &self,
-        structure: &Structure,
-        speed: f64,
-        density: f64,
-        scheme: Scheme,
-    ) -> Result<Coupling> {
-        let (D0, D1, dx) = self.feedthrough();
-        coupling(D0, D1, dx, structure, speed, density, scheme)
-    }
+/// The per-speed structural blocks of the coupled map condensed onto the
+/// structure (see the module doc): `x⁺ = X_x x + K y_lag`, with
+/// `X_x = H⁻¹(Φ + ρU G D₀ S_U)`, `K = H⁻¹ ρU G` and `H = I − ρU G D₁ S_U`.
+#[derive(Debug, Clone)]
+pub struct Coupling {
+    /// Airspeed U [m/s].
+    pub speed: f64,
+    /// Lattice step Δt = Δx/U [s].
+    pub dt: f64,
+    /// X_x (2R × 2R).
+    pub Xx: Mat<f64>,
+    /// K (2R × R).
+    pub K: Mat<f64>,
+    /// The diagonal of S_U = diag(I, U I) (2R).
+    pub su: Vec<f64>,
 }
 
-impl LatticeTransfer for ReducedAero {
-    /// With the pole sum: the r ≈ 230 kept poles bias the polynomial's
-    /// log-derivative only by ≈ rΔt, and near a pole the polynomial form
-    /// keeps Newton on the coupled root there (the θ_C = 85° branch).
-    fn transfer(&self, z: c64) -> (Mat<c64>, Mat<c64>, Option<c64>) {
-        let r = self.poles.len();
-        let R = self.Cp.nrows();
-        // vec G = P w and vec G' = P (−w²) in one product, with the
-        // residues P[(i + R j), k] = (C_r V)_{ik} (V⁻¹B_r)_{kj}.
-        let W = Mat::<c64>::from_fn(r, 2, |k, c| {
-            let w = c64::new(1.0, 0.0) / (z - self.poles[k]);
-            if c == 0 { w } else { -w * w }
-        });
-        let g = &self.residues * &W;
-        let pole_sum: c64 = (0..r).map(|k| W[(k, 0)]).sum();
-        let G = Mat::<c64>::from_fn(R, 2 * R, |i, j| g[(i + R * j, 0)]);
-        let Gd = Mat::<c64>::from_fn(R, 2 * R, |i, j| g[(i + R * j, 1)]);
-        (G, Gd, Some(pole_sum))
+/// The structural blocks `X_x`, `K` of the coupled map condensed onto the
+/// structure (see the module doc) for the lattice `lattice` (its
+/// feed-through `D₀`, `D₁`, R × 2R, and element size Δx), at `speed` [m/s]
+/// and `density` [kg/m³]: `H = I − ρU G D₁ S_U`, `X_x = H⁻¹(Φ + ρU G D₀ S_U)`,
+/// `K = H⁻¹ ρU G`.
+pub fn coupling(
+    lattice: &LatticeTransfer,
+    structure: &Structure,
+    speed: f64,
+    density: f64,
+    scheme: Scheme,
+) -> Result<Coupling> {
+    let (D0, D1, panel_length) = (&lattice.D0, &lattice.D1, lattice.panel_length);
+    let R = D0.nrows();
+    if structure.omega.len() != R {
+        return Err(Error::input(
+            "modes.system_modes",
+            "structure and aero model sizes differ",
+        ));
     }
-
-    fn feedthrough(&self) -> (&Mat<f64>, &Mat<f64>, f64) {
-        (&self.D0, &self.D1, self.panel_length)
+    let dt = panel_length / speed;
+    let blocks = StructuralBlocks::new(structure, dt, density * speed, scheme);
+    let su: Vec<f64> = (0..2 * R)
+        .map(|j| if j < R { 1.0 } else { speed })
+        .collect();
+    let H = Mat::<f64>::from_fn(2 * R, 2 * R, |i, j| {
+        let (m, g) = blocks.gq[i];
+        f64::from(u8::from(i == j)) - g * D1[(m, j)] * su[j]
+    });
+    let Rhs = Mat::<f64>::from_fn(2 * R, 3 * R, |i, j| {
+        let (m, g) = blocks.gq[i];
+        if j < 2 * R {
+            blocks.phi[(i, j)] + g * D0[(m, j)] * su[j]
+        } else {
+            blocks.g(i, j - 2 * R)
+        }
+    });
+    let lu = H.partial_piv_lu();
+    let mut X = Rhs;
+    lu.solve_in_place(X.as_mut());
+    for j in 0..X.ncols() {
+        for i in 0..X.nrows() {
+            if !X[(i, j)].is_finite() {
+                return Err(Error::Numerical {
+                    what: format!("non-finite structural step at {speed} m/s (H singular?)"),
+                });
+            }
+        }
     }
+    Ok(Coupling {
+        speed,
+        dt,
+        Xx: X.subcols(0, 2 * R).to_owned(),
+        K: X.subcols(2 * R, R).to_owned(),
+        su,
+    })
 }
 
 /// The condensed system at one speed: T(z) and T'(z).
-pub struct Condensed<'a, L: ?Sized = ReducedAero> {
-    lattice: &'a L,
+pub struct Condensed<'a> {
+    lattice: &'a LatticeTransfer,
     /// The structural blocks at this speed.
     pub coupling: Coupling,
     Kc: Mat<c64>,
     Xc: Mat<c64>,
 }
 
-impl<'a, L: LatticeTransfer + ?Sized> Condensed<'a, L> {
-    /// Wrap the structural blocks of one speed.
-    pub fn new(lattice: &'a L, coupling: Coupling) -> Self {
+impl<'a> Condensed<'a> {
+    /// The condensed system of `lattice` at one speed, from its structural
+    /// blocks there ([`coupling`]).
+    pub fn new(lattice: &'a LatticeTransfer, coupling: Coupling) -> Self {
         Condensed {
             lattice,
             Kc: to_complex(&coupling.K),
@@ -146,13 +163,7 @@ impl<'a, L: LatticeTransfer + ?Sized> Condensed<'a, L> {
 
     /// `T(z)` and `dT/dz` (both 2R × 2R).
     pub fn t_and_derivative(&self, z: c64) -> (Mat<c64>, Mat<c64>) {
-        let (T, Td, _) = self.t_parts(z);
-        (T, Td)
-    }
-
-    /// `T(z)`, `dT/dz` and the lattice's pole sum if it has one.
-    fn t_parts(&self, z: c64) -> (Mat<c64>, Mat<c64>, Option<c64>) {
-        let (mut G, mut Gd, pole_sum) = self.lattice.transfer(z);
+        let (mut G, mut Gd) = self.lattice.transfer(z);
         let su = &self.coupling.su;
         for j in 0..G.ncols() {
             for i in 0..G.nrows() {
@@ -172,7 +183,7 @@ impl<'a, L: LatticeTransfer + ?Sized> Condensed<'a, L> {
             let d = if i == j { one } else { zero };
             d - KGd[(i, j)]
         });
-        (T, Td, pole_sum)
+        (T, Td)
     }
 
     /// Every root λ [1/s] (Im λ ≥ 0) of the coupled map in the disc
@@ -187,7 +198,7 @@ impl<'a, L: LatticeTransfer + ?Sized> Condensed<'a, L> {
     /// (the wake's last-element clusters), whose moments fall below the
     /// rank tolerance. `None` if the disc holds as many roots as T has
     /// rows (too many to separate with A₀, A₁).
-    pub fn roots_in_disc(&self, center: c64, radius: f64) -> Result<Option<Vec<c64>>> {
+    pub fn contour_roots(&self, center: c64, radius: f64) -> Result<Option<Vec<c64>>> {
         let n = self.Xc.nrows();
         let dt = self.coupling.dt;
         let m = DISC_POINTS;
@@ -198,7 +209,7 @@ impl<'a, L: LatticeTransfer + ?Sized> Condensed<'a, L> {
             let th = 2.0 * std::f64::consts::PI * (j as f64 + 0.5) / m as f64;
             let e = c64::new(th.cos(), th.sin());
             let lam = center + e * radius;
-            let (T, _, _) = self.t_parts((lam * dt).exp());
+            let (T, _) = self.t_and_derivative((lam * dt).exp());
             let X = T.partial_piv_lu().solve(Mat::<c64>::identity(n, n));
             let w = e * (radius / m as f64);
             for c in 0..n {
@@ -240,9 +251,8 @@ impl<'a, L: LatticeTransfer + ?Sized> Condensed<'a, L> {
                 Bm[(r, c)] *= inv;
             }
         }
-        let mu = Bm.eigenvalues().map_err(|e| Error::NoConvergence {
+        let mu = Bm.eigenvalues().map_err(|e| Error::Numerical {
             what: format!("eigenvalues of the contour pencil: {e:?}"),
-            iterations: 0,
         })?;
         for u in mu {
             let guess = center + u * radius;
@@ -273,15 +283,13 @@ impl<'a, L: LatticeTransfer + ?Sized> Condensed<'a, L> {
 
     /// A root other than `found` (and its conjugate) by deflated Newton
     /// from `guess`, within `radius` [1/s] of it.
-    pub fn partner(&self, guess: c64, found: c64, radius: f64) -> Result<Option<c64>> {
+    pub fn neighbour(&self, guess: c64, found: c64, radius: f64) -> Result<Option<c64>> {
         Ok(self
             .newton_deflated(guess, &[found], radius)?
             .map(|r| r.lambda))
     }
 
-    /// Newton on `det T / Π_j (λ − λ_j)` (or `det(zI − S) / Π_j (λ − λ_j)`,
-    /// see [`Self::log_derivative`]):
-    /// a root other than the known roots `deflate` (each with its conjugate
+    /// Newton on `det T / Π_j (λ − λ_j)`: a root other than the known roots `deflate` (each with its conjugate
     /// when complex), from `guess`, given up once an iterate is farther than
     /// `radius` [1/s] from it.
     pub fn newton_deflated(
@@ -345,20 +353,16 @@ impl<'a, L: LatticeTransfer + ?Sized> Condensed<'a, L> {
         Ok(None)
     }
 
-    /// `d/dλ ln det T(z)` at `z = e^{λΔt}`, `Δt z tr(T(z)⁻¹ T'(z))`, plus
-    /// `Δt z Σ_k 1/(z − p_k)` where the lattice supplies its pole sum (then
-    /// it is `d/dλ ln det(zI − S)`, the characteristic polynomial of the
-    /// coupled map, which has no poles: near an aerodynamic pole Newton sees
-    /// the coupled roots there instead of being thrown off by the pole);
-    /// with the LU factors of T(z).
+    /// `d/dλ ln det T(z)` at `z = e^{λΔt}`, `Δt z tr(T(z)⁻¹ T'(z))`, with
+    /// the LU factors of T(z).
     fn log_derivative(&self, lam: c64) -> (c64, faer::linalg::solvers::PartialPivLu<c64>) {
         let dt = self.coupling.dt;
         let z = (lam * dt).exp();
-        let (T, Td, poles) = self.t_parts(z);
+        let (T, Td) = self.t_and_derivative(z);
         let lu = T.partial_piv_lu();
         let Y = lu.solve(&Td);
         let tr: c64 = (0..Y.nrows()).map(|i| Y[(i, i)]).sum();
-        ((tr + poles.unwrap_or_default()) * z * dt, lu)
+        (tr * z * dt, lu)
     }
 
     /// Null vectors and the error bound at a converged root.
@@ -404,62 +408,6 @@ impl<'a, L: LatticeTransfer + ?Sized> Condensed<'a, L> {
             });
         }
         Ok(d < 0.0)
-    }
-}
-
-impl Condensed<'_, ReducedAero> {
-    /// The full-order root nearest the reduced root `root` (see the module
-    /// doc), given the full lattice `full` in the same modal coordinates.
-    pub fn full_root(&self, full: &HessenbergAero, root: &BranchRoot) -> Result<c64> {
-        let dt = self.coupling.dt;
-        let su = &self.coupling.su;
-        let (u, v) = (&root.left, &root.right);
-        let n = v.len();
-        let K = &self.coupling.K;
-        let x: Vec<c64> = v.iter().zip(su).map(|(a, s)| a * s).collect();
-        let xm = Mat::<c64>::from_fn(n, 1, |i, _| x[i]);
-        let vm = Mat::<c64>::from_fn(n, 1, |i, _| v[i]);
-        let uh = |m: &Mat<c64>| -> c64 { (0..n).map(|i| u[i].conj() * m[(i, 0)]).sum() };
-        let mut lam = root.lambda;
-        for _ in 0..8 {
-            let z = (lam * dt).exp();
-            let (T, Td) = self.t_and_derivative(z);
-            let rom = self.lattice;
-            let w: Vec<c64> = rom
-                .poles
-                .iter()
-                .map(|p| c64::new(1.0, 0.0) / (z - p))
-                .collect();
-            let bx = &rom.Bp * &xm;
-            let bxw = Mat::<c64>::from_fn(bx.nrows(), 1, |k, _| bx[(k, 0)] * w[k]);
-            let gr = &rom.Cp * &bxw;
-            let gf = full.apply(z, &x)?;
-            // f = uᴴ T_full v = uᴴ (T v − K (G_full − G) x)
-            let tv = &T * &vm;
-            let diff = Mat::<c64>::from_fn(K.ncols(), 1, |m, _| gf[m] - gr[(m, 0)]);
-            let kd = Mat::<c64>::from_fn(n, 1, |i, _| {
-                (0..K.ncols()).map(|m| diff[(m, 0)] * K[(i, m)]).sum()
-            });
-            let f = uh(&tv) - uh(&kd);
-            let fd = uh(&(&Td * &vm)) * z * dt;
-            let d = f / fd;
-            if !(d.re.is_finite() && d.im.is_finite()) {
-                return Err(Error::Numerical {
-                    what: format!(
-                        "full-order correction of the root {} 1/s at {} m/s",
-                        root.lambda, self.coupling.speed
-                    ),
-                });
-            }
-            lam -= d;
-            if d.norm() <= 1e-12 * (lam.norm() + 1.0) {
-                break;
-            }
-        }
-        if root.lambda.im == 0.0 {
-            lam.im = 0.0;
-        }
-        Ok(lam)
     }
 }
 

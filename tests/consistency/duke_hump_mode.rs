@@ -9,10 +9,10 @@
 //! (onset ≈ 33.7 m/s, offset ≈ 37.2 m/s, docs/flutter_validation.md), which
 //! this test uses. Reported, not tuned.
 
-use fw_core::aeroelastic::sweep::RootSource;
-use fw_core::aeroelastic::{FullOrder, Scheme, Solver};
+use fw_core::aeroelastic::{FullOrder, RootSource, Scheme, Solver};
 use fw_core::case::Case;
 use fw_core::pipeline;
+use fw_core::report::CrossingKind;
 
 #[test]
 fn duke_theta_c_30_hump_mode_onset_and_offset() {
@@ -31,11 +31,11 @@ fn duke_theta_c_30_hump_mode_onset_and_offset() {
         let on = res
             .flutter
             .iter()
-            .find(|f| f.branch == b && f.kind == "onset")?;
+            .find(|f| f.branch == b && f.kind == CrossingKind::Onset)?;
         let off = res
             .flutter
             .iter()
-            .find(|f| f.branch == b && f.kind == "offset" && f.speed > on.speed)?;
+            .find(|f| f.branch == b && f.kind == CrossingKind::Offset && f.speed > on.speed)?;
         Some((b, on.clone(), off.clone()))
     });
     let (b, on, off) = hump.expect("a hump mode between 30 and 40 m/s");
@@ -59,7 +59,7 @@ fn duke_theta_c_30_hump_mode_onset_and_offset() {
     // Each refined point is a zero of the full-order damping to the 0.01 m/s
     // resolution: the full-order root of that frequency changes sign across it.
     let full = FullOrder {
-        pre: &model.pre,
+        lattice: &model.lattice,
         structure: &model.structure,
         density: case.flow.density,
         scheme: Scheme::Exact,

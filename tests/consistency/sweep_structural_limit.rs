@@ -5,8 +5,7 @@
 //! while the paper-style trapezoidal step warps them to
 //! Ω̃ = (2/Δt) atan(ΩΔt/2) — the low-speed error the exact scheme removes.
 
-use fw_core::aeroelastic::sweep::RootSource;
-use fw_core::aeroelastic::{FullOrder, Scheme, Solver, structural_roots};
+use fw_core::aeroelastic::{FullOrder, RootSource, Scheme, Solver, structural_roots};
 use fw_core::case::Case;
 use fw_core::pipeline;
 
@@ -24,13 +23,13 @@ fn duke_no_air_roots_are_the_system_modes() {
         (5.0, Scheme::Trapezoidal),
     ] {
         let src = FullOrder {
-            pre: &model.pre,
+            lattice: &model.lattice,
             structure: &model.structure,
             density: 0.0,
             scheme,
         };
         let roots = src.roots(speed).unwrap();
-        let dt = model.pre.dt(speed);
+        let dt = model.lattice.dt(speed);
         let mut worst_warp: f64 = 0.0;
         for (i, s) in expected.iter().enumerate() {
             let target = match scheme {

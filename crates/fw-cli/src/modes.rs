@@ -1,0 +1,141 @@
+//! `fw modes`: component and system natural frequencies, optionally the
+//! system mode shapes as CSV.
+//!
+//! # Mode-shape files (`fw modes --shapes DIR`)
+//! One CSV file per retained system mode (the lowest `modes.system_modes`),
+//! `DIR/mode_01.csv`, `DIR/mode_02.csv`, …; DIR is created if missing. Each
+//! file starts with three `#` comment lines (mode number, frequency [Hz],
+//! zero-frequency flag, units), then the header
+//! `component,node,zeta,eta,x,y,z,w,dw_dzeta,dw_deta,ux,uy,uz` and one row
+//! per structural mesh node of every component: local (ζ, η) [m], global
+//! position (x, y, z) [m], the normal deflection w and its local slopes, and
+//! the global displacement vector w·n (unit modal mass: m/√kg and 1/√kg).
+//! See `fw_core::coupling::ModeShape3d::to_csv`.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use fw_core::case::Case;
+use fw_core::coupling::SystemModes;
+use fw_core::report::ModesReport;
+use fw_core::structure::PlateModes;
+use fw_core::{Error, pipeline, report};
+
+use crate::common::{CaseArgs, print_json};
+
+/// `fw modes [CASE] [--set …] [--json] [--shapes DIR]`.
+#[derive(Args)]
+pub struct ModesCmd {
+    #[command(flatten)]
+    input: CaseArgs,
+    /// Print one JSON document on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Write one CSV file per retained system mode into DIR
+    /// (mode_01.csv, …): header
+    /// component,node,zeta,eta,x,y,z,w,dw_dzeta,dw_deta,ux,uy,uz — per
+    /// mesh node, local (zeta, eta) and global (x, y, z) position [m],
+    /// normal deflection w and its slopes, global displacement w·n
+    /// (unit modal mass, m/sqrt(kg)); three leading '#' lines give the
+    /// mode number and frequency.
+    #[arg(long, value_name = "DIR")]
+    shapes: Option<PathBuf>,
+}
+
+impl ModesCmd {
+    pub fn run(self) -> Result<(), Error> {
+        let case = self.input.load()?;
+        let (comps, sys, rep) = pipeline::modes(&case)?;
+        if let Some(dir) = &self.shapes {
+            let sys = match &sys {
+                Some(s) => s.clone(),
+                None => pipeline::system_modes(&case, &comps)?,
+            };
+            let n = write_shapes(dir, &case, &comps, &sys)?;
+            eprintln!("wrote {n} mode-shape files to {}", dir.display());
+        }
+        if self.json {
+            return print_json(&rep);
+        }
+        print!("{}", table(&case, &rep));
+        Ok(())
+    }
+}
+
+/// The human-readable report: component frequencies, then the system's.
+fn table(case: &Case, rep: &ModesReport) -> String {
+    use std::fmt::Write as _;
+    let mut out = String::new();
+    let _ = writeln!(out, "{}", case.title);
+    let _ = writeln!(
+        out,
+        "Component natural frequencies [Hz] (rigid-body modes first):"
+    );
+    let headers: Vec<String> = rep
+        .components
+        .iter()
+        .map(|c| format!("{} ({})", c.name, c.support))
+        .collect();
+    let columns: Vec<Vec<f64>> = rep
+        .components
+        .iter()
+        .map(|c| c.frequencies_hz.clone())
+        .collect();
+    out.push_str(&report::frequency_table(&headers, &columns));
+    for c in &rep.components {
+        let n_rigid = c.rigid.iter().filter(|&&r| r).count();
+        if n_rigid > 0 {
+            let _ = writeln!(
+                out,
+                "{}: {} rigid-body modes (first {} rows), {} dofs",
+                c.name, n_rigid, n_rigid, c.dofs
+            );
+        } else {
+            let _ = writeln!(out, "{}: {} dofs", c.name, c.dofs);
+        }
+    }
+    if let Some(s) = &rep.system {
+        let _ = writeln!(out);
+        let _ = writeln!(
+            out,
+            "System natural frequencies [Hz] (component mode synthesis, Eqs. 3-9; \
+             {} hinge constraints; first {} retained):",
+            s.constraint_rank, s.retained
+        );
+        out.push_str(&report::frequency_table(
+            &["system".to_string()],
+            std::slice::from_ref(&s.frequencies_hz),
+        ));
+        let n_mech = s.mechanism.iter().filter(|&&m| m).count();
+        if n_mech > 0 {
+            let _ = writeln!(
+                out,
+                "{n_mech} zero-frequency mode(s): a hinge without stiffness (mechanism) \
+                 or rigid-body motion"
+            );
+        }
+    }
+    out
+}
+
+/// Write the retained system modes as CSV files (format: module doc).
+fn write_shapes(
+    dir: &Path,
+    case: &Case,
+    comps: &[PlateModes],
+    sys: &SystemModes,
+) -> Result<usize, Error> {
+    let io = |e: std::io::Error| {
+        Error::input(
+            dir.display().to_string(),
+            format!("cannot write mode shapes: {e}"),
+        )
+    };
+    std::fs::create_dir_all(dir).map_err(io)?;
+    let n = case.modes.system_modes.min(sys.n_modes());
+    for r in 0..n {
+        let shape = pipeline::mode_shape(case, comps, sys, r)?;
+        std::fs::write(dir.join(format!("mode_{:02}.csv", r + 1)), shape.to_csv()).map_err(io)?;
+    }
+    Ok(n)
+}

@@ -1,0 +1,230 @@
+//! Flutter and divergence points on the tracked branches, shared by both
+//! sweeps, and the assembled result.
+//!
+//! Flutter: every sign change of a branch's damping between two speeds,
+//! refined by the Illinois variant of regula falsi on the tracked branch
+//! until the bracket is below [`TrackParams::speed_tolerance`]: onsets
+//! (− → +) and offsets (+ → −), hump modes included. Divergence: the lowest
+//! speed with a real root `z > 1` (zero frequency, positive damping),
+//! refined by bisection. The critical point is the lowest onset or
+//! divergence.
+
+use faer::c64;
+
+use crate::error::{Error, Result};
+use crate::report::{
+    Branch, Critical, CrossingKind, Divergence, FlutterPoint, InstabilityKind, SweepResult,
+};
+
+use super::Solver;
+use super::tracking::{Roots, TrackParams};
+
+/// Refine a damping zero crossing of one branch in [ua, ub] (Illinois);
+/// `root_at(u, guess)` is the branch's root at speed u nearest to guess.
+pub(super) fn refine_flutter(
+    root_at: &mut dyn FnMut(f64, c64) -> Result<c64>,
+    (ua, la): (f64, c64),
+    (ub, lb): (f64, c64),
+    p: &TrackParams,
+) -> Result<(f64, c64)> {
+    let (mut a, mut b) = ((ua, la), (ub, lb));
+    let (mut fa, mut fb) = (la.re, lb.re);
+    let mut side = 0i32;
+    for _ in 0..100 {
+        if (b.0 - a.0).abs() <= p.speed_tolerance {
+            break;
+        }
+        let mut u = (a.0 * fb - b.0 * fa) / (fb - fa);
+        // keep strictly inside, and bisect if false position stalls
+        let w = b.0 - a.0;
+        if !(u > a.0 + 0.05 * w && u < b.0 - 0.05 * w) {
+            u = 0.5 * (a.0 + b.0);
+        }
+        let t = (u - a.0) / w;
+        let guess = a.1 + (b.1 - a.1) * t;
+        let l = root_at(u, guess)?;
+        let f = l.re;
+        if f.signum() == fa.signum() {
+            a = (u, l);
+            fa = f;
+            if side == -1 {
+                fb *= 0.5;
+            }
+            side = -1;
+        } else {
+            b = (u, l);
+            fb = f;
+            if side == 1 {
+                fa *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    // The crossing by linear interpolation inside the final bracket.
+    let (da, db) = (a.1.re, b.1.re);
+    let t = if (db - da).abs() > 0.0 {
+        (-da / (db - da)).clamp(0.0, 1.0)
+    } else {
+        0.5
+    };
+    Ok((a.0 + t * (b.0 - a.0), a.1 + (b.1 - a.1) * t))
+}
+
+/// Largest real positive λ among the real roots at `speed`, if any.
+pub(super) fn divergent(r: &Roots) -> bool {
+    r.lambda
+        .iter()
+        .zip(&r.real)
+        .any(|(l, &re)| re && l.im == 0.0 && l.re > 0.0)
+}
+
+/// Every sign change of a branch's damping between two grid speeds, refined
+/// (Illinois) with `root_at(branch, u, guess)`.
+pub(super) fn flutter_points(
+    speeds: &[f64],
+    history: &[Vec<c64>],
+    params: &TrackParams,
+    root_at: &mut dyn FnMut(usize, f64, c64) -> Result<c64>,
+) -> Result<Vec<FlutterPoint>> {
+    let nb = history.first().map_or(0, Vec::len);
+    let mut flutter = Vec::new();
+    #[allow(clippy::needless_range_loop)] // b indexes every row of history
+    for b in 0..nb {
+        for k in 1..speeds.len() {
+            let (la, lb) = (history[k - 1][b], history[k][b]);
+            if (la.re < 0.0) != (lb.re < 0.0) && la.im > 0.0 && lb.im > 0.0 {
+                let (u, l) = refine_flutter(
+                    &mut |u, g| root_at(b, u, g),
+                    (speeds[k - 1], la),
+                    (speeds[k], lb),
+                    params,
+                )?;
+                flutter.push(FlutterPoint {
+                    speed: u,
+                    frequency_hz: l.im / (2.0 * std::f64::consts::PI),
+                    branch: b,
+                    kind: if la.re < 0.0 {
+                        CrossingKind::Onset
+                    } else {
+                        CrossingKind::Offset
+                    },
+                    error_estimate: 0.0,
+                });
+            }
+        }
+    }
+    Ok(flutter)
+}
+
+/// The divergence speed from the first grid index `first` with a diverged
+/// real root, bisected with `is_divergent` to the speed tolerance.
+pub(super) fn divergence_point(
+    speeds: &[f64],
+    first: Option<usize>,
+    params: &TrackParams,
+    is_divergent: &mut dyn FnMut(f64) -> Result<bool>,
+) -> Result<Option<Divergence>> {
+    let Some(k) = first else { return Ok(None) };
+    if k == 0 {
+        return Ok(Some(Divergence {
+            speed: speeds[0],
+            error_estimate: 0.0,
+        }));
+    }
+    let (mut a, mut b) = (speeds[k - 1], speeds[k]);
+    while b - a > params.speed_tolerance {
+        let m = 0.5 * (a + b);
+        if is_divergent(m)? {
+            b = m;
+        } else {
+            a = m;
+        }
+    }
+    Ok(Some(Divergence {
+        speed: 0.5 * (a + b),
+        error_estimate: 0.0,
+    }))
+}
+
+/// Speeds of a sweep: at least two, positive, increasing.
+pub(super) fn check_speeds(speeds: &[f64]) -> Result<()> {
+    if speeds.len() < 2 {
+        return Err(Error::input(
+            "flow.speeds",
+            "the sweep needs at least two speeds",
+        ));
+    }
+    if speeds.iter().any(|u| !u.is_finite())
+        || speeds.windows(2).any(|w| w[1] <= w[0])
+        || speeds[0] <= 0.0
+    {
+        return Err(Error::input(
+            "flow.speeds",
+            "speeds must be positive and increasing",
+        ));
+    }
+    Ok(())
+}
+
+/// Assemble a sweep result: branches from the per-speed history of the
+/// branch roots, flutter points sorted by speed, the critical point.
+pub(super) fn finish(
+    speeds: &[f64],
+    history: &[Vec<c64>],
+    mut flutter: Vec<FlutterPoint>,
+    divergence: Option<Divergence>,
+    evaluations: usize,
+    solver: Solver,
+) -> Result<SweepResult> {
+    let nb = history.first().map_or(0, Vec::len);
+    let branches: Vec<Branch> = (0..nb)
+        .map(|b| Branch {
+            mode: b,
+            damping: history.iter().map(|h| h[b].re).collect(),
+            frequency_hz: history
+                .iter()
+                .map(|h| h[b].im / (2.0 * std::f64::consts::PI))
+                .collect(),
+        })
+        .collect();
+    flutter.sort_by(|a, b| a.speed.total_cmp(&b.speed));
+    let first_onset = flutter.iter().find(|f| f.kind == CrossingKind::Onset);
+    let critical = match (first_onset, &divergence) {
+        (Some(f), Some(d)) if d.speed < f.speed => Some(Critical {
+            speed: d.speed,
+            frequency_hz: 0.0,
+            kind: InstabilityKind::Divergence,
+        }),
+        (Some(f), _) => Some(Critical {
+            speed: f.speed,
+            frequency_hz: f.frequency_hz,
+            kind: InstabilityKind::Flutter,
+        }),
+        (None, Some(d)) => Some(Critical {
+            speed: d.speed,
+            frequency_hz: 0.0,
+            kind: InstabilityKind::Divergence,
+        }),
+        (None, None) => None,
+    };
+    if branches.iter().any(|b| {
+        b.damping
+            .iter()
+            .chain(&b.frequency_hz)
+            .any(|v| !v.is_finite())
+    }) {
+        return Err(Error::Numerical {
+            what: "non-finite root on a tracked branch".into(),
+        });
+    }
+    Ok(SweepResult {
+        speeds: speeds.to_vec(),
+        branches,
+        flutter,
+        divergence,
+        critical,
+        evaluations,
+        solver,
+        aero_order: 0,
+    })
+}

@@ -1,0 +1,121 @@
+//! Sweep and study results: the roots of every branch on the speed grid,
+//! flutter crossings, divergence and the critical point (the JSON of
+//! `fw sweep` and `fw study`, design.md §3).
+
+use serde::{Deserialize, Serialize};
+
+use crate::aeroelastic::Solver;
+
+/// Direction of a damping zero crossing of a branch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CrossingKind {
+    /// Re λ from negative to positive with increasing speed (flutter onset).
+    Onset,
+    /// Re λ from positive to negative (the end of a hump mode).
+    Offset,
+}
+
+crate::keyword::keyword_enum!(CrossingKind, "kind", { Onset => "onset", Offset => "offset" });
+
+/// The kind of the lowest instability.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum InstabilityKind {
+    /// A complex pair crossing into the right half plane.
+    Flutter,
+    /// A real root crossing into the right half plane (static divergence).
+    Divergence,
+}
+
+crate::keyword::keyword_enum!(InstabilityKind, "kind", {
+    Flutter => "flutter",
+    Divergence => "divergence",
+});
+
+/// One tracked branch on the sweep grid.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Branch {
+    /// The structural (system) mode it starts from, 0-based.
+    pub mode: usize,
+    /// Re λ per speed [1/s].
+    pub damping: Vec<f64>,
+    /// Im λ / 2π per speed [Hz].
+    pub frequency_hz: Vec<f64>,
+}
+
+/// A zero crossing of a branch's damping.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct FlutterPoint {
+    /// Refined speed [m/s].
+    pub speed: f64,
+    /// Frequency at that speed [Hz].
+    pub frequency_hz: f64,
+    /// Branch index.
+    pub branch: usize,
+    /// Onset (− → +) or offset (+ → −).
+    pub kind: CrossingKind,
+    /// Estimated distance [m/s] of `speed` from the crossing of the
+    /// tracked root, |Re λ / (∂ Re λ/∂U)| at `speed` (fast path; 0 on the
+    /// full path, whose bracket is below the speed tolerance).
+    pub error_estimate: f64,
+}
+
+/// A divergence (real root crossing into instability).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Divergence {
+    /// Refined speed [m/s] (bisection to the speed tolerance).
+    pub speed: f64,
+    /// Estimated distance [m/s] of `speed` from the divergence speed: 0
+    /// once bisected (the bracket is below the speed tolerance).
+    pub error_estimate: f64,
+}
+
+/// The lowest instability.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Critical {
+    /// Speed [m/s].
+    pub speed: f64,
+    /// Frequency [Hz] (0 for divergence).
+    pub frequency_hz: f64,
+    /// Flutter or divergence.
+    pub kind: InstabilityKind,
+}
+
+/// Result of a sweep (the JSON of `fw sweep`, design.md §3).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct SweepResult {
+    /// The speed grid [m/s].
+    pub speeds: Vec<f64>,
+    /// One branch per structural mode.
+    pub branches: Vec<Branch>,
+    /// Every damping zero crossing, by speed.
+    pub flutter: Vec<FlutterPoint>,
+    /// The divergence speed, if any within the range.
+    pub divergence: Option<Divergence>,
+    /// The lowest instability, if any.
+    pub critical: Option<Critical>,
+    /// Extra speeds evaluated for tracking and refinement.
+    pub evaluations: usize,
+    /// The solver that produced it.
+    pub solver: Solver,
+    /// Order of the aerodynamic model: the lattice states (wing + wake
+    /// elements), all of them on both paths.
+    pub aero_order: usize,
+}
+
+/// Critical flutter (and divergence) against one parameter: the JSON of
+/// `fw study` (design.md §3).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct FlutterStudy {
+    /// The varied key path (`B.hinge.stiffness`, `C.fold_angle`, …).
+    pub parameter: String,
+    /// Its values (case units: N m/rad, deg, …).
+    pub values: Vec<f64>,
+    /// The lowest instability per value (None: stable over the speeds).
+    pub critical: Vec<Option<Critical>>,
+    /// The divergence per value.
+    pub divergence: Vec<Option<Divergence>>,
+    /// Every flutter crossing per value (onsets and offsets, hump modes).
+    pub flutter: Vec<Vec<FlutterPoint>>,
+}
