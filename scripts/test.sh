@@ -1,32 +1,39 @@
 #!/usr/bin/env bash
-# Every test of foldwing, Rust and Python, as a newcomer and CI run them.
+# Every test of foldwing, Rust and Python, both tiers, as a newcomer and CI
+# run them:
+#   default tier    `cargo test` and `pytest` (minutes);
+#   validation tier the heavy references (dense full-order sweeps, the OSU
+#                   plate, the typical section, Table 1 and the flutter
+#                   correlation): `#[ignore = "validation tier"]` in Rust,
+#                   `@pytest.mark.validation` in Python.
 # Creates its own virtualenv (.venv) and installs maturin, numpy, pytest and
-# matplotlib into it; builds the Python module with maturin; runs pytest.
+# matplotlib into it; builds the Python module with maturin into the same
+# target directory as the tests (one optimised build of the dependencies).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+PY=${PYTHON:-python3}
+if [ ! -x .venv/bin/python ]; then
+  "$PY" -m venv .venv
+fi
+# pyo3 reads the interpreter from PYO3_PYTHON; the same value for every
+# cargo call keeps its build script from re-running between them.
+export PYO3_PYTHON="$PWD/.venv/bin/python"
 
 echo "== formatting and lints"
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --quiet -- -D warnings
 
-echo "== Rust tests (release: the numerical validation is heavy)"
-cargo test --release --workspace --exclude fw-py
+echo "== Rust tests, both tiers (release: the numerical validation is heavy)"
+cargo test --release --workspace --exclude fw-py -- --include-ignored
 cargo bench --workspace --no-run --quiet
 
 echo "== Python package"
-PY=${PYTHON:-python3}
-if [ ! -x .venv/bin/python ]; then
-  "$PY" -m venv .venv
-fi
 .venv/bin/python -m pip install --quiet --upgrade pip
 .venv/bin/python -m pip install --quiet "maturin>=1.7,<2" "numpy>=1.26" "pytest>=8" "matplotlib>=3.8"
-# A separate target dir: pyo3 and the cargo tests would otherwise rebuild
-# each other's artefacts (different environments).
-VIRTUAL_ENV="$PWD/.venv" PATH="$PWD/.venv/bin:$PATH" CARGO_TARGET_DIR="$PWD/target/python" \
-  .venv/bin/maturin develop --release --quiet
-echo "== Python tests"
-MPLBACKEND=Agg .venv/bin/python -m pytest tests/python -q
+VIRTUAL_ENV="$PWD/.venv" PATH="$PWD/.venv/bin:$PATH" .venv/bin/maturin develop --release --quiet
+echo "== Python tests, both tiers"
+MPLBACKEND=Agg .venv/bin/python -m pytest tests/python -q -m "validation or not validation"
 # The scipy comparison and the paper-studies timing (benches/*.py) are
-# benchmarks, run by hand;
-# here only checked to compile.
+# benchmarks, run by hand; here only checked to compile.
 .venv/bin/python -m py_compile benches/compare_scipy.py benches/paper_studies.py

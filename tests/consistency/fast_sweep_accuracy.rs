@@ -1,13 +1,20 @@
-//! The fast path against the dense full-order path: on the duke case, a
-//! hump-mode configuration (θ_C = 30°, docs/flutter_validation.md) and
-//! large fold angles (θ_B = 70°, the paper's Fig. 14 configuration, and
-//! 85°), the critical flutter and divergence speeds equal the dense
-//! full-order sweep's to 0.01 m/s, every flutter point's error estimate
-//! covers its actual difference, and the branch roots agree to 1e-8
+//! The fast path against the dense full-order path: on the duke case and a
+//! hump-mode configuration (θ_C = 30°, docs/flutter_validation.md) at the
+//! duke lattice, and at large fold angles (θ_B = 70°, the paper's Fig. 14
+//! configuration, θ_B = 85° and θ_C = 85°, Figs. 13 and 15's last angles)
+//! on the duke lattice at twice its element size ([`COARSE`]: a quarter
+//! of the lattice states, the same continuation, local-search and
+//! divergence paths at a tenth of the dense reference's cost), the
+//! critical flutter and divergence speeds equal the dense full-order
+//! sweep's to 0.01 m/s, every flutter point's error estimate covers its
+//! actual difference, and the branch roots agree to 1e-8
 //! (|λ_fast − λ_full| / |λ_full| at every grid speed): the fast path
 //! (Newton continuation on the full-order lattice through its transfer
 //! function) has no model error, only Newton and eigen-solver rounding
 //! (≈ 1e-12 seen).
+//!
+//! Validation tier (`#[ignore = "validation tier"]`): the dense reference
+//! sweeps take minutes.
 //!
 //! The reference is foldwing's own dense full-order sweep (the paper's
 //! per-speed eigenproblem of Eq. 20), not a published value.
@@ -16,6 +23,20 @@ use fw_core::aeroelastic::{Scheme, Solver};
 use fw_core::case::Case;
 use fw_core::pipeline::{self, FlutterModel};
 use fw_core::report::{CrossingKind, SweepResult};
+
+/// The duke lattice at twice its element size (Δx = 2.032 cm, the wakes
+/// as long in metres): 4 × fewer lattice states than the duke case.
+const COARSE: [(&str, &str); 4] = [
+    ("lattice.panel_length", "0.02032"),
+    ("A.wake_panels", "30"),
+    ("B.wake_panels", "24"),
+    ("C.wake_panels", "15"),
+];
+
+/// `overrides` on top of [`COARSE`].
+fn coarse<'a>(overrides: &[(&'a str, &'a str)]) -> Vec<(&'a str, &'a str)> {
+    COARSE.iter().chain(overrides).copied().collect()
+}
 
 fn both(solver: Solver, overrides: &[(&str, &str)], speeds: &[f64]) -> (SweepResult, SweepResult) {
     let ov: Vec<(String, String)> = overrides
@@ -105,6 +126,7 @@ fn assert_branches_agree(name: &str, fast: &SweepResult, full: &SweepResult, bra
 }
 
 #[test]
+#[ignore = "validation tier"]
 fn fast_matches_full_duke() {
     let speeds: Vec<f64> = (0..=35).map(|k| 5.0 + k as f64).collect();
     let (fast, full) = both(Solver::Fast, &[], &speeds);
@@ -113,6 +135,7 @@ fn fast_matches_full_duke() {
 }
 
 #[test]
+#[ignore = "validation tier"]
 fn fast_matches_full_hump_theta_c_30() {
     let speeds: Vec<f64> = (0..=20).map(|k| 30.0 + 0.5 * k as f64).collect();
     let (fast, full) = both(Solver::Fast, &[("C.fold_angle", "30.0")], &speeds);
@@ -125,33 +148,33 @@ fn fast_matches_full_hump_theta_c_30() {
 }
 
 #[test]
+#[ignore = "validation tier"]
 fn fast_matches_full_large_fold_theta_b_70() {
     let speeds: Vec<f64> = (0..=35).map(|k| 5.0 + k as f64).collect();
-    let (fast, full) = both(Solver::Fast, &[("B.fold_angle", "70.0")], &speeds);
+    let (fast, full) = both(Solver::Fast, &coarse(&[("B.fold_angle", "70.0")]), &speeds);
     assert_agree("theta_B = 70", &fast, &full, 1e-8);
 }
 
-/// Fig. 13's last angle: the continuation needs its local root searches
-/// (the deepest bisection level) on this grid.
+/// Fig. 13's last angle.
 #[test]
+#[ignore = "validation tier"]
 fn fast_matches_full_large_fold_theta_b_85() {
     let speeds: Vec<f64> = (0..=35).map(|k| 5.0 + k as f64).collect();
-    let (fast, full) = both(Solver::Fast, &[("B.fold_angle", "85.0")], &speeds);
+    let (fast, full) = both(Solver::Fast, &coarse(&[("B.fold_angle", "85.0")]), &speeds);
     assert_agree("theta_B = 85", &fast, &full, 1e-8);
 }
 
-/// Fig. 15's last angle: a tracked branch (the second) is real and
-/// unstable from the first speed on, next to an untracked real root beyond
-/// z = 1, so the sign of det T(1) alone does not show the divergence. The
-/// flutter points, the divergence and the critical speed are compared; the
-/// branch roots are not: the first branch is a heavily damped real root
-/// among the wake's real lag roots, whose labelling on this 1 m/s grid
-/// differs between the paths from 17 m/s on (docs/sweep.md, "A caveat on
-/// heavily damped branches"; the roots themselves are the same).
+/// Fig. 15's last angle: divergent from the first speed on. The flutter
+/// points, the divergence and the critical speed are compared; the branch
+/// roots are not: the first branch is a heavily damped real root among the
+/// wake's real lag roots, whose labelling on a 1 m/s grid can differ
+/// between the paths (docs/sweep.md, "A caveat on heavily damped
+/// branches"; the roots themselves are the same).
 #[test]
+#[ignore = "validation tier"]
 fn fast_matches_full_divergence_theta_c_85() {
     let speeds: Vec<f64> = (0..=35).map(|k| 5.0 + k as f64).collect();
-    let (fast, full) = both(Solver::Fast, &[("C.fold_angle", "85.0")], &speeds);
+    let (fast, full) = both(Solver::Fast, &coarse(&[("C.fold_angle", "85.0")]), &speeds);
     assert!(fast.divergence.is_some());
     assert_points_agree("theta_C = 85", &fast, &full);
 }

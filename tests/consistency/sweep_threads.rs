@@ -1,5 +1,7 @@
 //! The sweep is deterministic: identical results (to the last bit) with 1
-//! and 2 worker threads, on both solver paths.
+//! and 2 worker threads, on both solver paths — on the duke case at twice
+//! its element size (the same code paths, a quarter of the lattice states,
+//! so the dense path runs in seconds).
 
 use fw_core::aeroelastic::{Scheme, Solver};
 use fw_core::case::Case;
@@ -7,7 +9,14 @@ use fw_core::pipeline;
 
 #[test]
 fn duke_sweep_identical_for_1_and_2_threads() {
-    let case = Case::duke();
+    let case = Case::duke()
+        .with_overrides(&[
+            ("lattice.panel_length".into(), "0.02032".into()),
+            ("A.wake_panels".into(), "30".into()),
+            ("B.wake_panels".into(), "24".into()),
+            ("C.wake_panels".into(), "15".into()),
+        ])
+        .unwrap();
     let speeds = [10.0, 11.0, 12.0, 13.0];
     for solver in [Solver::Fast, Solver::Full] {
         let run = |threads: usize| {

@@ -48,6 +48,7 @@ def test_state_space_eigenvalues_contain_the_sweep_roots(duke, duke_sweep):
     assert set(d) == {"lhs", "rhs", "dt", "speed"}
 
 
+@pytest.mark.validation
 def test_fast_and_full_agree(duke):
     speeds = np.array([10.0, 11.0, 12.0])
     fast = fw.sweep(duke, speeds, solver="fast")

@@ -157,6 +157,7 @@ fn rel(x: f64, reference: f64) -> f64 {
 }
 
 #[test]
+#[ignore = "validation tier"]
 fn osu_thin_plate_flutter_matches_nastran() {
     // Fine lattice: the asserted result.
     let fine = sweep(16, 14.0, 19.0, Solver::Fast);
@@ -219,16 +220,25 @@ fn osu_thin_plate_flutter_matches_nastran() {
         "divergence {:.3} m/s vs Nastran {U_D_REF}",
         div.speed
     );
-    // The fast path's divergence (sign of det T(1), bisection, checked on the
-    // full Hessenberg lattice) against the dense full-order sweep (issue 7:
-    // equal to 0.01 m/s, with an error estimate that covers the difference).
-    let coarse_full = sweep(10, 14.0, 23.0, Solver::Full);
-    let dfull = coarse_full.divergence.expect("full-order divergence");
-    let d = (div.speed - dfull.speed).abs();
+    // Consistency, not validation: the fast path's divergence (sign of
+    // det T(1), bisection) against the dense full-order sweep on the same
+    // grid around it, 20-23 m/s (equal to 0.01 m/s, with an error estimate
+    // that covers the difference).
+    let near = sweep(10, 20.0, 23.0, Solver::Fast)
+        .divergence
+        .expect("fast divergence in 20-23 m/s");
+    let dfull = sweep(10, 20.0, 23.0, Solver::Full)
+        .divergence
+        .expect("full-order divergence in 20-23 m/s");
+    assert!(
+        (near.speed - div.speed).abs() <= 0.01,
+        "{near:?} vs {div:?}"
+    );
+    let d = (near.speed - dfull.speed).abs();
     eprintln!(
         "c/10: divergence fast {:.4} vs full {:.4} m/s (|Δ| {d:.1e}, estimate {:.1e})",
-        div.speed, dfull.speed, div.error_estimate
+        near.speed, dfull.speed, near.error_estimate
     );
-    assert!(d <= 0.01, "{div:?} vs {dfull:?}");
-    assert!(d <= div.error_estimate + 0.005, "{div:?} vs {dfull:?}");
+    assert!(d <= 0.01, "{near:?} vs {dfull:?}");
+    assert!(d <= near.error_estimate + 0.005, "{near:?} vs {dfull:?}");
 }

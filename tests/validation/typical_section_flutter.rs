@@ -16,7 +16,8 @@
 //!
 //! The lattice wing is a semi-span of aspect ratio s/c = 12 on the
 //! reflection plane (full aspect ratio 24), 8 strips, wake 8 chords
-//! (relaxed), at Δx = c/8 and c/16. Measured (this machine, 2026-12):
+//! (relaxed), at Δx = c/8 and c/16, swept by the fast path (equal to the
+//! dense full-order sweep to 1e-10 m/s, tests/consistency). Measured:
 //!
 //! | Δx | U_F vs 2-D | f_F vs 2-D |
 //! |---|---|---|
@@ -35,8 +36,8 @@
 
 #![allow(non_snake_case)] // matrices named as in the equations (M, K, T)
 
-use fw_core::aero::{AeroModel, AeroOperator, LatticeMap, ModalSamples};
-use fw_core::aeroelastic::{Scheme, Structure, TrackParams, sweep_full};
+use fw_core::aero::{AeroModel, AeroOperator, LatticeMap, LatticeTransfer, ModalSamples};
+use fw_core::aeroelastic::{Scheme, Structure, TrackParams, sweep_fast};
 use fw_core::case::Case;
 use fw_core::report::InstabilityKind;
 
@@ -245,8 +246,10 @@ support = "clamped"
         damping_ratio: 0.0,
     };
     let speeds = case.speeds();
-    let res = sweep_full(
+    let transfer = LatticeTransfer::new(&pre).unwrap();
+    let res = sweep_fast(
         &pre,
+        &transfer,
         &structure,
         rho,
         &speeds,
@@ -261,6 +264,7 @@ support = "clamped"
 }
 
 #[test]
+#[ignore = "validation tier"]
 fn typical_section_flutter_on_the_lattice() {
     let s = Section {
         a: -0.2,
