@@ -70,7 +70,7 @@ pub struct AeroOperator {
     /// F₋ of Eq. (18), R × n.
     pub F_prev: Mat<f64>,
     /// The wake's delay-line layout behind \[A\] and \[B\], if the
-    /// operator comes from a lattice (the exact fast path needs it).
+    /// operator comes from a lattice (the transfer function needs it).
     pub wake: Option<WakeLayout>,
 }
 
