@@ -15,6 +15,8 @@
 
 use fw_core::structure::{PlateSpec, Support};
 
+pub mod monolithic;
+
 /// Frequency parameter λ² = ω a² √(ρh/D) [-] of a circular frequency
 /// `omega` [rad/s] for the reference length `a` [m].
 pub fn frequency_parameter(spec: &PlateSpec, omega: f64, a: f64) -> f64 {

@@ -72,11 +72,15 @@ mesh = [4, 8]
     .unwrap()
 }
 
+/// The paper's formulation (free-interface modes, points, Eq. 7), pinned by
+/// the case keys: new cases default to the converged formulation
+/// (tests/tests/consistency_split_plate.rs covers that one).
 fn cut(n: usize) -> Case {
     Case::from_toml_str(&format!(
         r#"
 [modes]
 component_modes = {n}
+synthesis = "free_interface"
 {MATERIAL}
 [[components]]
 name = "inner"
@@ -95,7 +99,7 @@ tip_chord = 0.1
 span = 0.1
 mesh = [4, 4]
 fold_angle = 0.0
-hinge = {{ stiffness = 1e4, points = [0.0, 0.025, 0.05, 0.075, 0.1] }}
+hinge = {{ stiffness = 1e4, points = [0.0, 0.025, 0.05, 0.075, 0.1], pad_width = 0.0, kinematics = "vertical" }}
 "#
     ))
     .unwrap()

@@ -31,6 +31,7 @@
 //! θ_B = 30°) otherwise.
 
 use crate::case::Case;
+use crate::coupling::HingeKinematics;
 
 /// A point or vector in 3-D [m].
 pub type Vec3 = [f64; 3];
@@ -178,6 +179,17 @@ pub struct HingeGeometry {
     pub points: Vec<AttachmentPoint>,
     /// Unit direction of the hinge axis in the global frame (streamwise, +x).
     pub axis: Vec3,
+    /// Attachment pad width b along the hinge line [m]; 0 for points.
+    pub pad_width: f64,
+    /// Displacement continuity at the attachments.
+    pub kinematics: HingeKinematics,
+    /// ζ of the hinge leading edge on the inboard plate (its outboard
+    /// leading edge, l tan Λ) [m]: hinge coordinate s sits at
+    /// (ζ, η) = (inboard_le + s, inboard_span) there and at (s, 0) on the
+    /// outboard plate.
+    pub inboard_le: f64,
+    /// Span l of the inboard plate: η of the hinge on it [m].
+    pub inboard_span: f64,
 }
 
 /// The whole placed configuration.
@@ -228,6 +240,10 @@ impl Geometry {
                     stiffness: h.stiffness,
                     points,
                     axis: [1.0, 0.0, 0.0],
+                    pad_width: h.pad_width,
+                    kinematics: h.kinematics,
+                    inboard_le: le_prev,
+                    inboard_span: prev.span,
                 });
             }
             components.push(g);

@@ -23,6 +23,9 @@
 //! | `modes.component_modes` | 10 |
 //! | `modes.system_modes` | 10 |
 //! | `modes.damping_ratio` | 0.0 |
+//! | `modes.synthesis` | `"residual_flexibility"` (the converged basis; the paper: `"free_interface"`) |
+//! | `components[i].hinge.pad_width` | 0.01 m (an assumed hinge-leaf size; the paper: 0, points) |
+//! | `components[i].hinge.kinematics` | `"3d"` (full continuity; the paper's Eq. 7: `"vertical"`) |
 //! | `components[i].le_sweep` | 0° |
 //! | `components[i].mesh` | `[30, 30]` |
 //! | `components[i].support` | `clamped` for the first component; later ones are always `free` |
@@ -33,6 +36,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::coupling::{HingeKinematics, Synthesis};
 use crate::error::{Error, Result};
 use crate::structure::{PlateSpec, Support};
 
@@ -140,6 +144,11 @@ pub struct ModeSettings {
     /// ξ, modal damping ratio of each system mode [-].
     #[serde(default)]
     pub damping_ratio: f64,
+    /// Component basis of the synthesis: `free_interface` (the paper's
+    /// natural modes only) or `residual_flexibility` (augmented by
+    /// attachment modes at the hinges; default, the converged choice).
+    #[serde(default)]
+    pub synthesis: Synthesis,
 }
 
 fn default_modes() -> usize {
@@ -152,6 +161,7 @@ impl Default for ModeSettings {
             component_modes: 10,
             system_modes: 10,
             damping_ratio: 0.0,
+            synthesis: Synthesis::default(),
         }
     }
 }
@@ -233,6 +243,22 @@ pub struct Hinge {
     /// Attachment points, distance from the hinge leading edge along the
     /// streamwise hinge line [m].
     pub points: Vec<f64>,
+    /// Width b of each attachment pad along the hinge line [m]: attachment
+    /// j ties the plates over `[s_j − b/2, s_j + b/2]` and its spring acts
+    /// on the pad-averaged rotation. 0 is the paper's point attachment.
+    /// Default 0.01 m: an assumption about the hinge-leaf size (the paper
+    /// gives points only); it removes the mesh dependence of a point
+    /// moment on a Kirchhoff plate.
+    #[serde(default = "default_pad_width")]
+    pub pad_width: f64,
+    /// `vertical` (Eq. 7 of the paper) or `3d` (full displacement
+    /// continuity; default).
+    #[serde(default)]
+    pub kinematics: HingeKinematics,
+}
+
+fn default_pad_width() -> f64 {
+    0.01
 }
 
 impl Component {
@@ -527,7 +553,7 @@ impl Case {
                 ));
             }
         }
-        Ok(())
+        validate_pads(&format!("{p}.hinge.pad_width"), h, hinge_chord, tol)
     }
 
     /// Δx [m]: `lattice.panel_length` or its default.
@@ -575,6 +601,48 @@ impl Case {
         let [a, b, h] = self.flow.speeds;
         speed_grid(a, b, h)
     }
+}
+
+/// Pads of width b around every attachment point must be non-negative, lie
+/// on the hinge chord `[0, chord]` [m] and not overlap (`path` names the
+/// `pad_width` key).
+fn validate_pads(path: &str, h: &Hinge, chord: f64, tol: f64) -> Result<()> {
+    let b = h.pad_width;
+    if !(b.is_finite() && b >= 0.0) {
+        return Err(Error::input(
+            path,
+            format!("must be non-negative and finite, got {b} m"),
+        ));
+    }
+    if b == 0.0 {
+        return Ok(());
+    }
+    for &d in &h.points {
+        if d - 0.5 * b < -tol || d + 0.5 * b > chord + tol {
+            return Err(Error::input(
+                path,
+                format!(
+                    "pad of {b} m around point {d} m extends beyond the hinge chord [0, {chord}] m"
+                ),
+            ));
+        }
+    }
+    let mut sorted = h.points.clone();
+    sorted.sort_by(f64::total_cmp);
+    for w in sorted.windows(2) {
+        if w[1] - w[0] < b - tol {
+            return Err(Error::input(
+                path,
+                format!(
+                    "pads of {b} m around points {} m and {} m overlap (spacing {} m)",
+                    w[0],
+                    w[1],
+                    w[1] - w[0]
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// `start, start + step, …` up to `stop` inclusive (to a rounding tolerance).

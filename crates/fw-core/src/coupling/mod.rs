@@ -95,9 +95,15 @@ use faer::{Mat, Side};
 
 use crate::error::{Error, Result};
 use crate::geometry::Geometry;
-use crate::structure::{ModeField, PlateModes};
+use crate::structure::{BasisOptions, LinearFunctional, PlateMesh, PlateModes};
 
+pub mod interface;
 pub mod shapes;
+
+pub use interface::{
+    HingeKinematics, Pad, Synthesis, component_functionals, hinge_breakpoints, hinge_pads,
+    pad_functionals,
+};
 
 pub use shapes::{ComponentShape, ModeShape3d, mode_shape_3d, sample_system_modes};
 
@@ -143,8 +149,13 @@ pub struct CouplingParams {
     /// default 1e-11 (≈ 5·10⁴ ε) separates rounding from any physical mode
     /// more than 3·10⁻⁶ times the highest system frequency. Default 1e-11.
     pub mechanism_tolerance: f64,
-    /// Form of the Eq. (7) constraint. Default [`HingeConstraint::Paper`].
+    /// Form of the Eq. (7) constraint for [`HingeKinematics::Vertical`]
+    /// hinges. Default [`HingeConstraint::Paper`].
     pub constraint: HingeConstraint,
+    /// Gauss tie points per pad of non-zero width (1..=4; see
+    /// [`interface`]): where the translations are tied over the pad.
+    /// Default 3.
+    pub pad_tie_points: usize,
 }
 
 impl Default for CouplingParams {
@@ -153,6 +164,7 @@ impl Default for CouplingParams {
             rank_tolerance: 1e-3,
             mechanism_tolerance: 1e-11,
             constraint: HingeConstraint::Paper,
+            pad_tie_points: 3,
         }
     }
 }
@@ -302,55 +314,90 @@ pub fn synthesize(
             K[(offsets[k] + i, offsets[k] + i)] = w * w;
         }
     }
-    let n_points: usize = geometry.hinges.iter().map(|h| h.points.len()).sum();
-    let mut C = Mat::<f64>::zeros(n_points, n);
-    let mut row = 0;
-    for h in &geometry.hinges {
+    let pads = interface_pads(geometry, components, params);
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    for (h, hp) in geometry.hinges.iter().zip(&pads) {
         let (ki, ko) = (h.inboard, h.outboard);
         let (th_i, th_o) = (
             geometry.components[ki].fold_angle,
             geometry.components[ko].fold_angle,
         );
-        // Coefficients of w_{k-1} and w_k in the constraint row.
+        // Coefficients of w_{k-1} and w_k in a vertical constraint row.
         let (c_in, c_out) = match params.constraint {
             HingeConstraint::Paper => (th_i.cos(), th_o.cos()),
             HingeConstraint::Projected => ((th_o - th_i).cos(), 1.0),
         };
-        let on_in: Vec<[f64; 2]> = h.points.iter().map(|p| p.on_inboard).collect();
-        let on_out: Vec<[f64; 2]> = h.points.iter().map(|p| p.on_outboard).collect();
-        let fi = sample(&components[ki], &on_in, ko)?;
-        let fo = sample(&components[ko], &on_out, ko)?;
-        let (ni, no) = (components[ki].n_modes(), components[ko].n_modes());
-        for j in 0..h.points.len() {
-            // g: relative rotation about the hinge line (outboard − inboard), Eq. (5).
-            let mut idx = Vec::with_capacity(ni + no);
-            let mut g = Vec::with_capacity(ni + no);
-            for i in 0..ni {
-                idx.push(offsets[ki] + i);
-                g.push(-fi.dw_deta[i][j]);
-            }
-            for i in 0..no {
-                idx.push(offsets[ko] + i);
-                g.push(fo.dw_deta[i][j]);
-            }
+        let (ci, co) = (&components[ki], &components[ko]);
+        let (oi, oo) = (offsets[ki], offsets[ko]);
+        for (j, pad) in hp.iter().enumerate() {
+            let at_i = |f: &LinearFunctional| values(ci, f, ko, j);
+            let at_o = |f: &LinearFunctional| values(co, f, ko, j);
+            let fi = pad_functionals(h, interface::Side::Inboard, pad);
+            let fo = pad_functionals(h, interface::Side::Outboard, pad);
+            // g: relative (pad-averaged) rotation about the hinge line,
+            // outboard − inboard (Eq. 5).
+            let gi = at_i(&fi.rotation)?;
+            let go = at_o(&fo.rotation)?;
             let kj = h.stiffness;
             if kj != 0.0 {
+                let mut idx = Vec::with_capacity(gi.len() + go.len());
+                let mut g = Vec::with_capacity(gi.len() + go.len());
+                idx.extend((0..gi.len()).map(|i| oi + i));
+                g.extend(gi.iter().map(|v| -v));
+                idx.extend((0..go.len()).map(|i| oo + i));
+                g.extend(go.iter().copied());
                 for (a, &ia) in idx.iter().enumerate() {
                     for (b, &ib) in idx.iter().enumerate() {
                         K[(ia, ib)] += kj * (g[a] * g[b]);
                     }
                 }
             }
-            // Eq. (7): c_in w_{k-1}(P_j) − c_out w_k(P_j) = 0.
-            for i in 0..ni {
-                C[(row, offsets[ki] + i)] = c_in * fi.w[i][j];
+            // A constraint row `inboard · q_in − outboard · q_out = 0`.
+            let mut push = |a: &[f64], b: &[f64]| {
+                let mut r = vec![0.0; n];
+                r[oi..oi + a.len()].copy_from_slice(a);
+                for (x, v) in r[oo..oo + b.len()].iter_mut().zip(b) {
+                    *x = -v;
+                }
+                rows.push(r);
+            };
+            let comb = |a: f64, x: &[f64], b: f64, y: &[f64]| -> Vec<f64> {
+                x.iter().zip(y).map(|(p, q)| a * p + b * q).collect()
+            };
+            for (ti, to) in fi.ties.iter().zip(&fo.ties) {
+                let (wi, wo) = (at_i(&ti[0])?, at_o(&to[0])?);
+                match h.kinematics {
+                    HingeKinematics::Vertical => {
+                        // Eq. (7): c_in w_{k-1}(P_j) − c_out w_k(P_j) = 0.
+                        let a: Vec<f64> = wi.iter().map(|v| c_in * v).collect();
+                        let b: Vec<f64> = wo.iter().map(|v| c_out * v).collect();
+                        push(&a, &b);
+                    }
+                    HingeKinematics::ThreeD => {
+                        // Global displacement R_x(θ) (u_ζ, u_η, w), each component.
+                        let (zi, ei) = (at_i(&ti[1])?, at_i(&ti[2])?);
+                        let (zo, eo) = (at_o(&to[1])?, at_o(&to[2])?);
+                        let (si, cs_i) = th_i.sin_cos();
+                        let (so, cs_o) = th_o.sin_cos();
+                        push(&zi, &zo);
+                        push(&comb(cs_i, &ei, -si, &wi), &comb(cs_o, &eo, -so, &wo));
+                        push(&comb(si, &ei, cs_i, &wi), &comb(so, &eo, cs_o, &wo));
+                    }
+                }
             }
-            for i in 0..no {
-                C[(row, offsets[ko] + i)] = -c_out * fo.w[i][j];
+            if let (Some(ri), Some(ro)) = (&fi.point_rotation, &fo.point_rotation) {
+                // Rotation vector (∂w/∂η, −∂w/∂ζ, ψ) in the plate frame; tie
+                // its global y and z components at the point.
+                let (di, pi) = (at_i(&ri[0])?, at_i(&ri[1])?);
+                let (d_o, po) = (at_o(&ro[0])?, at_o(&ro[1])?);
+                let (si, cs_i) = th_i.sin_cos();
+                let (so, cs_o) = th_o.sin_cos();
+                push(&comb(-cs_i, &di, -si, &pi), &comb(-cs_o, &d_o, -so, &po));
+                push(&comb(-si, &di, cs_i, &pi), &comb(-so, &d_o, cs_o, &po));
             }
-            row += 1;
         }
     }
+    let C = Mat::<f64>::from_fn(rows.len(), n, |i, j| rows[i][j]);
     let (Z, rank) = null_space(&C, params.rank_tolerance)?;
     let Kr = symmetrize(&(Z.transpose() * &K * &Z));
     let m = Kr.nrows();
@@ -407,22 +454,76 @@ pub fn synthesize(
     })
 }
 
-/// Every mode of one component at the attachment points of a hinge; an off
-/// plate point is an input error naming `components[hinge_owner].hinge.points[j]`.
-fn sample(modes: &PlateModes, at: &[[f64; 2]], hinge_owner: usize) -> Result<ModeField> {
-    modes.evaluate_many(at).map_err(|e| match e {
-        Error::Input { path, reason } => {
-            let j = path
-                .strip_prefix("points[")
-                .and_then(|s| s.strip_suffix(']'))
-                .unwrap_or("?");
-            Error::input(
-                format!("components[{hinge_owner}].hinge.points[{j}]"),
-                format!("attachment point off the plate: {reason}"),
-            )
-        }
+/// A functional on every mode of one component; an off-plate point is an
+/// input error naming `components[hinge_owner].hinge.points[j]`.
+fn values(
+    modes: &PlateModes,
+    f: &LinearFunctional,
+    hinge_owner: usize,
+    j: usize,
+) -> Result<Vec<f64>> {
+    modes.functional_values(f).map_err(|e| match e {
+        Error::Input { reason, .. } => Error::input(
+            format!("components[{hinge_owner}].hinge.points[{j}]"),
+            format!("attachment point off the plate: {reason}"),
+        ),
         other => other,
     })
+}
+
+/// The pads of every hinge of `geometry` (in hinge order), discretised on
+/// the meshes of the component bases ([`interface::hinge_pads`]).
+pub fn interface_pads(
+    geometry: &Geometry,
+    components: &[PlateModes],
+    params: &CouplingParams,
+) -> Vec<Vec<Pad>> {
+    let meshes: Vec<&PlateMesh> = components.iter().map(|c| &c.mesh).collect();
+    interface_pads_on(geometry, &meshes, params)
+}
+
+/// [`interface_pads`] from the component meshes alone (before any basis exists).
+pub fn interface_pads_on(
+    geometry: &Geometry,
+    meshes: &[&PlateMesh],
+    params: &CouplingParams,
+) -> Vec<Vec<Pad>> {
+    geometry
+        .hinges
+        .iter()
+        .map(|h| {
+            let bp = hinge_breakpoints(meshes[h.inboard], meshes[h.outboard]);
+            hinge_pads(h, &bp, params.pad_tie_points)
+        })
+        .collect()
+}
+
+/// The component basis options of component `k` for `synthesis`: the
+/// residual-flexibility attachment loads of every hinge it sits on
+/// ([`interface::component_functionals`]) and, when a hinge on it is 3-D,
+/// its in-plane rigid modes.
+pub fn basis_options(
+    geometry: &Geometry,
+    meshes: &[&PlateMesh],
+    k: usize,
+    synthesis: Synthesis,
+    params: &CouplingParams,
+) -> BasisOptions {
+    let inplane_rigid = geometry
+        .hinges
+        .iter()
+        .any(|h| (h.inboard == k || h.outboard == k) && h.kinematics == HingeKinematics::ThreeD);
+    let attachments = match synthesis {
+        Synthesis::FreeInterface => Vec::new(),
+        Synthesis::ResidualFlexibility => {
+            let pads = interface_pads_on(geometry, meshes, params);
+            component_functionals(&geometry.hinges, &pads, k)
+        }
+    };
+    BasisOptions {
+        inplane_rigid,
+        attachments,
+    }
 }
 
 /// ½ (A + Aᵀ).

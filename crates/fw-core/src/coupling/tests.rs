@@ -5,7 +5,10 @@ use super::*;
 use crate::case::Case;
 use crate::pipeline;
 
-/// A two- or three-component chain with small meshes (fast).
+/// A two- or three-component chain with small meshes (fast), in the
+/// paper's formulation (free-interface modes, points, Eq. 7), which these
+/// identities test; the case keys pin it since new cases default to the
+/// converged formulation.
 fn chain(
     support: &str,
     h_a: f64,
@@ -18,6 +21,7 @@ fn chain(
         r#"
 [modes]
 component_modes = 8
+synthesis = "free_interface"
 [materials.al]
 youngs_modulus = 69e9
 poisson_ratio = 0.33
@@ -40,7 +44,7 @@ tip_chord = 0.1
 span = 0.1
 mesh = [6, 6]
 fold_angle = {theta_b}
-hinge = {{ stiffness = {k_a}, points = [0.01, 0.05, 0.09] }}
+hinge = {{ stiffness = {k_a}, points = [0.01, 0.05, 0.09], pad_width = 0.0, kinematics = "vertical" }}
 "#
     );
     if let Some((theta_c, k_b)) = third {
@@ -56,7 +60,7 @@ span = 0.08
 le_sweep = 15.0
 mesh = [6, 6]
 fold_angle = {theta_c}
-hinge = {{ stiffness = {k_b}, points = [0.0, 0.03, 0.06, 0.1] }}
+hinge = {{ stiffness = {k_b}, points = [0.0, 0.03, 0.06, 0.1], pad_width = 0.0, kinematics = "vertical" }}
 "#
         ));
     }

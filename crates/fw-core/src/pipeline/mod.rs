@@ -21,11 +21,13 @@ pub use flutter::{
 };
 
 use crate::case::Case;
-use crate::coupling::{CouplingParams, SystemModes, synthesize};
+use crate::coupling::{CouplingParams, SystemModes, basis_options, synthesize};
 use crate::error::{Error, Result};
 use crate::geometry::Geometry;
 use crate::report::{ComponentModesReport, ModesReport, ModesStudyReport, SystemModesReport};
-use crate::structure::{LanczosParams, PlateModes, plate_modes};
+use crate::structure::{
+    BasisOptions, LanczosParams, PlateMesh, PlateModes, component_basis, plate_modes,
+};
 
 /// Prefix the key path of an input error with the component's path.
 fn in_component(i: usize, e: Error) -> Error {
@@ -35,25 +37,48 @@ fn in_component(i: usize, e: Error) -> Error {
     }
 }
 
-/// Natural modes of every component on its own (the structure stage), in
+/// The component bases of every component (the structure stage), in
 /// parallel over components: `modes.component_modes` elastic modes each,
-/// plus the three rigid-body modes of a free plate.
+/// plus the three rigid-body modes of a free plate; with
+/// `modes.synthesis = "residual_flexibility"` the residual-flexibility
+/// attachment modes of its hinges, and with a `"3d"` hinge on a free plate
+/// its in-plane rigid modes ([`crate::coupling::basis_options`]).
 pub fn component_modes(case: &Case) -> Result<Vec<PlateModes>> {
     let n = case.modes.component_modes;
     let params = LanczosParams::default();
+    let options = all_basis_options(case)?;
     (0..case.components.len())
         .into_par_iter()
-        .map(|i| component_modes_of(case, i, n, &params))
+        .map(|i| component_modes_of(case, i, n, &options[i], &params))
         .collect()
+}
+
+/// The basis options of every component of `case` (the attachment loads
+/// depend on the hinges and on both meshes along each hinge).
+pub fn all_basis_options(case: &Case) -> Result<Vec<BasisOptions>> {
+    let geometry = Geometry::from_case(case);
+    let meshes = (0..case.components.len())
+        .map(|i| PlateMesh::new(&case.plate_spec(i)).map_err(|e| in_component(i, e)))
+        .collect::<Result<Vec<_>>>()?;
+    let refs: Vec<&PlateMesh> = meshes.iter().collect();
+    let params = CouplingParams::default();
+    Ok((0..case.components.len())
+        .map(|k| basis_options(&geometry, &refs, k, case.modes.synthesis, &params))
+        .collect())
 }
 
 fn component_modes_of(
     case: &Case,
     i: usize,
     n: usize,
+    options: &BasisOptions,
     params: &LanczosParams,
 ) -> Result<PlateModes> {
-    plate_modes(&case.plate_spec(i), n, params).map_err(|e| in_component(i, e))
+    if options == &BasisOptions::default() {
+        plate_modes(&case.plate_spec(i), n, params).map_err(|e| in_component(i, e))
+    } else {
+        component_basis(&case.plate_spec(i), n, options, params).map_err(|e| in_component(i, e))
+    }
 }
 
 /// Natural modes of the coupled chain (coupling stage, Eqs. 3–9) from the
@@ -164,6 +189,8 @@ pub fn component_modes_reusing(
 ) -> Result<(Vec<PlateModes>, Vec<usize>)> {
     let n = varied.modes.component_modes;
     let params = LanczosParams::default();
+    let base_options = all_basis_options(base)?;
+    let options = all_basis_options(varied)?;
     let same_count = base.components.len() == varied.components.len()
         && base_modes.len() == base.components.len();
     let mut recomputed = Vec::new();
@@ -171,17 +198,19 @@ pub fn component_modes_reusing(
     for (i, modes) in base_modes.iter().enumerate().take(varied.components.len()) {
         let reuse = same_count
             && base.modes.component_modes == n
-            && base.plate_spec(i) == varied.plate_spec(i);
+            && base.plate_spec(i) == varied.plate_spec(i)
+            && base_options[i] == options[i];
         if reuse {
             out.push(modes.clone());
         } else {
-            out.push(component_modes_of(varied, i, n, &params)?);
+            out.push(component_modes_of(varied, i, n, &options[i], &params)?);
             recomputed.push(i);
         }
     }
     // Components beyond the base chain (a study cannot add any, but be total).
-    for i in base_modes.len().min(varied.components.len())..varied.components.len() {
-        out.push(component_modes_of(varied, i, n, &params)?);
+    let start = base_modes.len().min(varied.components.len());
+    for (i, opt) in options.iter().enumerate().skip(start) {
+        out.push(component_modes_of(varied, i, n, opt, &params)?);
         recomputed.push(i);
     }
     Ok((out, recomputed))

@@ -22,7 +22,11 @@
 //! 3. [`assembly`] — sparse `K`, `M` (faer), clamped root by elimination;
 //! 4. [`eigen`] — block shift-invert Lanczos in the M-inner product;
 //! 5. [`modes`] — the [`PlateModes`] result, rigid-body modes of a free plate,
-//!    and evaluation of mode shapes at arbitrary points of the plane.
+//!    and evaluation of mode shapes at arbitrary points of the plane;
+//! 6. [`attachment`] — the converged component basis: residual-flexibility
+//!    attachment modes at interface functionals (MacNeal / Rubin /
+//!    Craig–Chang, inertia relief for free plates), re-orthonormalised, and
+//!    the in-plane rigid modes used by 3-D hinge kinematics.
 //!
 //! # Degrees of freedom and sign convention
 //! Three per node, stored in this order at global index `3·node + k`:
@@ -50,15 +54,17 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 
 pub mod assembly;
+pub mod attachment;
 pub mod eigen;
 pub mod element;
 pub mod mesh;
 pub mod modes;
 
 pub use assembly::{DofMap, PlateSystem, assemble};
+pub use attachment::{Field, FunctionalTerm, LinearFunctional, ModeKind};
 pub use eigen::{EigenSolution, LanczosParams};
 pub use mesh::PlateMesh;
-pub use modes::{ModeField, ModeValue, PlateModes, plate_modes};
+pub use modes::{BasisOptions, ModeField, ModeValue, PlateModes, component_basis, plate_modes};
 
 /// Boundary condition of a plate's inboard edge (η = 0).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -15,6 +15,9 @@
 use crate::error::{Error, Result};
 
 use super::assembly::{DofMap, assemble};
+use super::attachment::{
+    Field, LinearFunctional, ModeKind, inplane_rigid_modes, residual_attachment_modes,
+};
 use super::eigen::{LanczosParams, lowest_eigenpairs, spmv};
 use super::element::{NDOF, acm_shape};
 use super::mesh::PlateMesh;
@@ -53,12 +56,24 @@ pub struct PlateModes {
     pub dofs: DofMap,
     /// Natural circular frequencies ω [rad/s]; 0 for rigid modes.
     pub omega: Vec<f64>,
-    /// True for the analytic rigid-body modes of a free plate.
+    /// True for the analytic rigid-body modes of a free plate (bending and,
+    /// when present, in-plane).
     pub rigid: Vec<bool>,
+    /// What each basis vector is: rigid, in-plane rigid, elastic natural
+    /// mode or residual-flexibility attachment mode
+    /// ([`super::attachment`]). Order: rigid, in-plane rigid, elastic,
+    /// attachment.
+    pub kind: Vec<ModeKind>,
+    /// In-plane rigid motion of each mode, `(a, b, ψ)` of
+    /// `u_ζ = a − ψ η`, `u_η = b + ψ ζ` [m/√kg, m/√kg, rad/√kg]; zero for
+    /// every bending mode (the plates are in-plane rigid).
+    pub inplane: Vec<[f64; 3]>,
     /// Mode shapes as full nodal vectors, `shapes[mode][3·node + k]`
     /// (k = 0: w, 1: ∂w/∂ζ, 2: ∂w/∂η; zeros at clamped dofs), unit modal mass.
     pub shapes: Vec<Vec<f64>>,
-    /// Relative residuals ‖Kφ − ω²Mφ‖₂ / ‖Kφ‖₂ (0 for rigid modes) [-].
+    /// Relative residuals ‖Kφ − ω²Mφ‖₂ / ‖Kφ‖₂ (0 for rigid modes) [-];
+    /// attachment modes are Ritz vectors, not eigenvectors of the plate, and
+    /// their residual is not small.
     pub residuals: Vec<f64>,
 }
 
@@ -123,6 +138,47 @@ impl PlateModes {
         Ok(self.combine(mode, e, &N))
     }
 
+    /// The in-plane rigid displacement `[u_ζ, u_η, ψ]` of mode `mode` at
+    /// (ζ, η) [m/√kg, m/√kg, rad/√kg] (zero for bending modes).
+    pub fn inplane_at(&self, mode: usize, zeta: f64, eta: f64) -> [f64; 3] {
+        let [a, b, psi] = self.inplane[mode];
+        [a - psi * eta, b + psi * zeta, psi]
+    }
+
+    /// The value of a linear functional on every mode, `ℓ(φ_i)` (one entry
+    /// per mode).
+    ///
+    /// Errors: [`Error::Input`] (`"point"`) for a term off the planform.
+    pub fn functional_values(&self, f: &LinearFunctional) -> Result<Vec<f64>> {
+        let mut out = vec![0.0; self.n_modes()];
+        for t in &f.terms {
+            let [z, e] = t.point;
+            if t.field.is_bending() {
+                let (el, N) = self.shape_at(z, e)?;
+                for (m, o) in out.iter_mut().enumerate() {
+                    let v = self.combine(m, el, &N);
+                    *o += t.weight
+                        * match t.field {
+                            Field::W => v.w,
+                            Field::DwDzeta => v.dw_dzeta,
+                            _ => v.dw_deta,
+                        };
+                }
+            } else {
+                for (m, o) in out.iter_mut().enumerate() {
+                    let u = self.inplane_at(m, z, e);
+                    *o += t.weight
+                        * match t.field {
+                            Field::UZeta => u[0],
+                            Field::UEta => u[1],
+                            _ => u[2],
+                        };
+                }
+            }
+        }
+        Ok(out)
+    }
+
     /// Every mode at every point `(ζ, η)` [m]; each point is located once.
     pub fn evaluate_many(&self, points: &[[f64; 2]]) -> Result<ModeField> {
         let nm = self.n_modes();
@@ -182,6 +238,35 @@ pub fn plate_modes(
     n_elastic: usize,
     params: &LanczosParams,
 ) -> Result<PlateModes> {
+    component_basis(spec, n_elastic, &BasisOptions::default(), params)
+}
+
+/// What a component basis holds beyond the natural modes.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct BasisOptions {
+    /// Add the three in-plane rigid modes of a free plate (3-D hinge
+    /// kinematics); ignored for a clamped plate.
+    pub inplane_rigid: bool,
+    /// Interface functionals whose residual-flexibility attachment modes
+    /// augment the basis ([`super::attachment`]); empty: free-interface
+    /// modes only (the paper). Functionals without bending terms are skipped.
+    pub attachments: Vec<LinearFunctional>,
+}
+
+/// The component basis of a plate: [`plate_modes`] (rigid-body modes, then
+/// `n_elastic` elastic modes), then the in-plane rigid modes and the
+/// re-orthonormalised residual-flexibility attachment modes asked for in
+/// `options`, all with unit modal mass and mutually K- and M-orthogonal.
+/// With default options it is exactly [`plate_modes`].
+///
+/// Errors: as [`plate_modes`]; [`Error::Input`] (`"attachments[i]"`) for an
+/// interface point off the planform.
+pub fn component_basis(
+    spec: &PlateSpec,
+    n_elastic: usize,
+    options: &BasisOptions,
+    params: &LanczosParams,
+) -> Result<PlateModes> {
     let sys = assemble(spec)?;
     let n = sys.dofs.n_equations;
     let mut Mx = vec![0.0; n];
@@ -227,13 +312,26 @@ pub fn plate_modes(
 
     let mut omega = Vec::new();
     let mut rigid = Vec::new();
+    let mut kind = Vec::new();
     let mut shapes = Vec::new();
     let mut residuals = Vec::new();
     for r in &rigid_eq {
         omega.push(0.0);
         rigid.push(true);
+        kind.push(ModeKind::Rigid);
         shapes.push(sys.dofs.expand(r));
         residuals.push(0.0);
+    }
+    let mut inplane = vec![[0.0; 3]; rigid_eq.len()];
+    if options.inplane_rigid && spec.support == Support::Free {
+        for c in inplane_rigid_modes(&sys.mesh, spec.areal_density()) {
+            omega.push(0.0);
+            rigid.push(true);
+            kind.push(ModeKind::InPlaneRigid);
+            shapes.push(vec![0.0; sys.dofs.n_dofs()]);
+            residuals.push(0.0);
+            inplane.push(c);
+        }
     }
     for ((lam, v), res) in sol.lambda.iter().zip(&sol.vectors).zip(&sol.residuals) {
         if !(lam.is_finite() && *lam > 0.0) {
@@ -241,21 +339,52 @@ pub fn plate_modes(
                 what: format!("non-positive elastic eigenvalue ω² = {lam:e}"),
             });
         }
-        let mut full = sys.dofs.expand(v);
-        // Sign: the largest |w| (first within a relative 1e-6) positive.
-        let wmax = full.iter().step_by(3).fold(0.0f64, |a, w| a.max(w.abs()));
-        if let Some(w) = full
-            .iter()
-            .step_by(3)
-            .find(|w| w.abs() >= (1.0 - 1e-6) * wmax)
-            && *w < 0.0
-        {
-            full.iter_mut().for_each(|x| *x = -*x);
-        }
         omega.push(lam.sqrt());
         rigid.push(false);
-        shapes.push(full);
+        kind.push(ModeKind::Elastic);
+        shapes.push(signed_full(&sys.dofs, v));
         residuals.push(*res);
+        inplane.push([0.0; 3]);
+    }
+
+    let mut loads = Vec::new();
+    for (i, f) in options.attachments.iter().enumerate() {
+        if !f.has_bending() {
+            continue;
+        }
+        let full = f.nodal_vector(&sys.mesh).map_err(|e| match e {
+            Error::Input { reason, .. } => Error::input(format!("attachments[{i}]"), reason),
+            other => other,
+        })?;
+        loads.push(sys.dofs.restrict(&full));
+    }
+    if !loads.is_empty() {
+        let kept: Vec<(f64, &[f64])> = sol
+            .lambda
+            .iter()
+            .zip(&sol.vectors)
+            .map(|(l, v)| (*l, v.as_slice()))
+            .collect();
+        let att = residual_attachment_modes(&sys, &rigid_eq, &kept, &loads)?;
+        let mut Kx = vec![0.0; sys.dofs.n_equations];
+        let mut Mx = vec![0.0; sys.dofs.n_equations];
+        for (lam, v) in att {
+            spmv(sys.K.as_ref(), &v, &mut Kx);
+            spmv(sys.M.as_ref(), &v, &mut Mx);
+            let r: f64 = Kx
+                .iter()
+                .zip(&Mx)
+                .map(|(a, b)| (a - lam * b).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            let scale = Kx.iter().map(|x| x * x).sum::<f64>().sqrt();
+            omega.push(lam.sqrt());
+            rigid.push(false);
+            kind.push(ModeKind::Attachment);
+            shapes.push(signed_full(&sys.dofs, &v));
+            residuals.push(r / scale.max(f64::MIN_POSITIVE));
+            inplane.push([0.0; 3]);
+        }
     }
     Ok(PlateModes {
         spec: spec.clone(),
@@ -263,7 +392,25 @@ pub fn plate_modes(
         dofs: sys.dofs,
         omega,
         rigid,
+        kind,
+        inplane,
         shapes,
         residuals,
     })
+}
+
+/// Full nodal vector of an equation vector, its sign fixed so that the
+/// largest |w| (first within a relative 1e-6) is positive.
+fn signed_full(dofs: &DofMap, v: &[f64]) -> Vec<f64> {
+    let mut full = dofs.expand(v);
+    let wmax = full.iter().step_by(3).fold(0.0f64, |a, w| a.max(w.abs()));
+    if let Some(w) = full
+        .iter()
+        .step_by(3)
+        .find(|w| w.abs() >= (1.0 - 1e-6) * wmax)
+        && *w < 0.0
+    {
+        full.iter_mut().for_each(|x| *x = -*x);
+    }
+    full
 }
