@@ -125,7 +125,9 @@ pub fn monolithic_frequencies(case: &Case, n: usize, penalty: f64) -> Vec<f64> {
     let M = SparseColMat::<usize, f64>::try_new_from_triplets(total, total, &mt).unwrap();
     let sigma = default_shift(&case.plate_spec(0));
     let params = LanczosParams {
-        tolerance: 1e-5,
+        // Residual tolerance: the penalty raises the residual floor of the
+        // shift-invert solve; eigenvalue errors are O(residual²).
+        tolerance: 1e-4,
         max_restarts: 100,
         ..LanczosParams::default()
     };

@@ -177,21 +177,31 @@ pub fn invert_bilinear(xy: &[[f64; 2]; 4], p: [f64; 2], guess: [f64; 2]) -> Opti
         .max((xy[2][1] - xy[0][1]).abs())
         .max((xy[1][0] - xy[3][0]).abs())
         .max((xy[1][1] - xy[3][1]).abs());
+    let tol = 1.0 + 1e-6;
+    let inside = |nat: [f64; 2]| (nat[0].abs() <= tol && nat[1].abs() <= tol).then_some(nat);
+    // Rounding floor of the residual: coordinates far from the origin
+    // relative to the element size (fine meshes) cannot reach 1e-14 · scale.
+    let floor = 8.0 * f64::EPSILON * (p[0].abs().max(p[1].abs()) + scale);
+    let mut last = f64::INFINITY;
     for _ in 0..50 {
         let (x, J, det) = bilinear_map(xy, nat[0], nat[1]);
         if det.abs() <= f64::MIN_POSITIVE {
             return None;
         }
         let r = [p[0] - x[0], p[1] - x[1]];
+        last = r[0].hypot(r[1]);
         // [dx, dy] = Jᵀ [dξ₁, dξ₂]  ⇒  [dξ₁, dξ₂] = J⁻ᵀ r
         let d0 = (J[1][1] * r[0] - J[1][0] * r[1]) / det;
         let d1 = (-J[0][1] * r[0] + J[0][0] * r[1]) / det;
         nat[0] += d0;
         nat[1] += d1;
         if r[0].hypot(r[1]) <= 1e-14 * scale || d0.abs().max(d1.abs()) < 1e-14 {
-            let tol = 1.0 + 1e-6;
-            return (nat[0].abs() <= tol && nat[1].abs() <= tol).then_some(nat);
+            return inside(nat);
         }
+    }
+    // Stalled at the rounding floor: converged as far as arithmetic allows.
+    if last <= floor {
+        return inside(nat);
     }
     None
 }
