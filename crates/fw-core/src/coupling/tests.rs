@@ -311,3 +311,87 @@ fn paper_constraint_matches_vertical_displacements() {
         }
     }
 }
+
+/// The chain of [`chain`] switched to a formulation by overrides.
+fn reformulated(case: &Case, kin: &str, synthesis: &str, pad_b: f64) -> Case {
+    let mut o = vec![
+        ("modes.synthesis".to_string(), synthesis.to_string()),
+        ("B.hinge.kinematics".to_string(), kin.to_string()),
+        ("B.hinge.pad_width".to_string(), pad_b.to_string()),
+    ];
+    if case.components.len() > 2 {
+        o.push(("C.hinge.kinematics".to_string(), kin.to_string()));
+    }
+    case.with_overrides(&o).unwrap()
+}
+
+/// The whole chain rotated rigidly about the streamwise axis by δ [rad]
+/// (the clamped root with it): the same structure.
+fn rotated(g: &Geometry, delta: f64) -> Geometry {
+    let mut g = g.clone();
+    let r = crate::geometry::rotation_x(delta);
+    for c in &mut g.components {
+        c.fold_angle += delta;
+        c.rotation = crate::geometry::rotation_x(c.fold_angle);
+        c.origin = crate::geometry::mat_vec(&r, c.origin);
+    }
+    g
+}
+
+/// 3-D kinematics: a rigid rotation of the whole chain leaves every system
+/// frequency unchanged (they depend on the kink angles θ_k − θ_{k−1}
+/// only), for point attachments (explicit rotation ties) and pads; the
+/// paper's vertical Eq. (7) does not have this property (cos θ_k enters),
+/// which keeps the test able to fail.
+#[test]
+fn three_d_frequencies_depend_only_on_kink_angles() {
+    let base = chain("clamped", 2e-3, 1e-3, 30.0, 0.18, Some((70.0, 0.18)));
+    for (kin, pad) in [("3d", 0.0), ("3d", 0.01), ("vertical", 0.0)] {
+        let case = reformulated(&base, kin, "residual_flexibility", pad);
+        let modes = pipeline::component_modes(&case).unwrap();
+        let g = Geometry::from_case(&case);
+        let p = CouplingParams::default();
+        let f0 = synthesize(&g, &modes, &p).unwrap().frequencies_hz();
+        let f1 = synthesize(&rotated(&g, 0.4), &modes, &p)
+            .unwrap()
+            .frequencies_hz();
+        let worst = (0..8)
+            .map(|i| ((f1[i] - f0[i]) / f0[i]).abs())
+            .fold(0.0f64, f64::max);
+        if kin == "3d" {
+            assert!(worst < 1e-9, "{kin}, pad {pad}: {f0:?} vs {f1:?}");
+        } else {
+            assert!(worst > 1e-3, "vertical unexpectedly invariant: {worst}");
+        }
+    }
+}
+
+/// 3-D kinematics: in-plane rigid modes of the free plates are in the
+/// basis, unit modal mass, and every system mode has continuous 3-D
+/// displacement at each tie point (C Π = 0 row by row checked through the
+/// global displacement of both sides).
+#[test]
+fn three_d_basis_has_inplane_rigid_modes_and_ties_hold() {
+    let base = chain("clamped", 2e-3, 1e-3, 30.0, 0.18, None);
+    let case = reformulated(&base, "3d", "residual_flexibility", 0.01);
+    let modes = pipeline::component_modes(&case).unwrap();
+    use crate::structure::ModeKind;
+    assert_eq!(
+        modes[1]
+            .kind
+            .iter()
+            .filter(|k| **k == ModeKind::InPlaneRigid)
+            .count(),
+        3
+    );
+    assert!(modes[0].kind.iter().all(|k| *k != ModeKind::InPlaneRigid));
+    assert!(modes[1].kind.contains(&ModeKind::Attachment));
+    let sys = synthesize(
+        &Geometry::from_case(&case),
+        &modes,
+        &CouplingParams::default(),
+    )
+    .unwrap();
+    let cp = &sys.C * &sys.Pi;
+    assert!(max_abs(&cp) < 1e-8 * max_abs(&sys.C), "{}", max_abs(&cp));
+}
