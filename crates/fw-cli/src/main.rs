@@ -66,11 +66,17 @@ enum Command {
         /// (mode_01.csv, …): header
         /// component,node,zeta,eta,x,y,z,w,dw_dzeta,dw_deta,ux,uy,uz — per
         /// mesh node, local (zeta, eta) and global (x, y, z) position [m],
-        /// normal deflection w and its slopes, global displacement w·n
-        /// (unit modal mass, m/sqrt(kg)); three leading '#' lines give the
-        /// mode number and frequency.
+        /// normal deflection w and its slopes, global displacement
+        /// R(theta) (u_zeta, u_eta, w) (= w·n without the in-plane motion of
+        /// 3-D hinges; unit modal mass, m/sqrt(kg)); three leading '#' lines
+        /// give the mode number and frequency.
         #[arg(long, value_name = "DIR")]
         shapes: Option<PathBuf>,
+        /// Also compute the system frequencies with 10/20/40 elastic modes
+        /// per component on the case mesh and on a mesh twice as fine, in
+        /// the case's formulation (JSON: "convergence").
+        #[arg(long)]
+        convergence: bool,
     },
     /// Eigen-sweep over airspeed: damping and frequency of every branch,
     /// flutter (onset/offset, hump modes) and divergence (Eqs. 19-20).
@@ -244,6 +250,22 @@ fn main() -> ExitCode {
     }
 }
 
+/// Print `value` as JSON with the case's structural formulation added as
+/// a `"structure"` object (provenance of sweep and flutter-study results).
+fn print_json_with_structure<T: serde::Serialize>(value: &T, case: &Case) -> Result<(), Error> {
+    let err = |e: serde_json::Error| Error::Numerical {
+        what: format!("JSON output: {e}"),
+    };
+    let mut v = serde_json::to_value(value).map_err(err)?;
+    if let Some(obj) = v.as_object_mut() {
+        obj.insert(
+            "structure".into(),
+            serde_json::to_value(pipeline::structure_report(case)).map_err(err)?,
+        );
+    }
+    print_json(&v)
+}
+
 fn print_json<T: serde::Serialize>(value: &T) -> Result<(), Error> {
     let text = serde_json::to_string_pretty(value).map_err(|e| Error::Numerical {
         what: format!("JSON output: {e}"),
@@ -268,9 +290,14 @@ fn run(command: Command) -> Result<(), Error> {
             input,
             json,
             shapes,
+            convergence,
         } => {
             let case = input.load()?;
-            let (comps, sys, rep) = pipeline::modes(&case)?;
+            let (comps, sys, mut rep) = pipeline::modes(&case)?;
+            if convergence {
+                rep.convergence =
+                    Some(pipeline::convergence_report(&case, &[10, 20, 40], &[1, 2])?);
+            }
             if let Some(dir) = &shapes {
                 let sys = match &sys {
                     Some(s) => s.clone(),
@@ -308,6 +335,7 @@ fn run(command: Command) -> Result<(), Error> {
             }
             if let Some(s) = &rep.system {
                 println!();
+                println!("Structure: {}", structure_line(&rep.structure));
                 println!(
                     "System natural frequencies [Hz] (component mode synthesis, Eqs. 3-9; \
                      {} hinge constraints; first {} retained):",
@@ -326,6 +354,30 @@ fn run(command: Command) -> Result<(), Error> {
                         "{n_mech} zero-frequency mode(s): a hinge without stiffness (mechanism) \
                          or rigid-body motion"
                     );
+                }
+            }
+            if let Some(c) = &rep.convergence {
+                println!();
+                println!(
+                    "Convergence of the system frequencies [Hz] ({}); N = elastic modes per \
+                     component, mesh = factor on every component mesh; the last column is the yardstick:",
+                    structure_line(&rep.structure)
+                );
+                let headers: Vec<String> = c
+                    .runs
+                    .iter()
+                    .map(|r| format!("N={} mesh x{}", r.component_modes, r.mesh_factor))
+                    .collect();
+                let columns: Vec<Vec<f64>> =
+                    c.runs.iter().map(|r| r.frequencies_hz.clone()).collect();
+                print!("{}", report::frequency_table(&headers, &columns));
+                println!("Largest relative change against the finest run:");
+                for (h, r) in headers.iter().zip(&c.runs) {
+                    let worst = r
+                        .relative_to_finest
+                        .iter()
+                        .fold(0.0f64, |a, x| a.max(x.abs()));
+                    println!("  {h:>16}: {worst:.2e}");
                 }
             }
             Ok(())
@@ -351,7 +403,7 @@ fn run(command: Command) -> Result<(), Error> {
                 sweep_cmd::write_csv(&path, &res)?;
             }
             if json {
-                return print_json(&res);
+                return print_json_with_structure(&res, &case);
             }
             println!("{}", case.title);
             println!(
@@ -421,7 +473,7 @@ fn run(command: Command) -> Result<(), Error> {
                 let rep =
                     pipeline::study_flutter(&case, &path, &values, solve.solver(), solve.scheme())?;
                 if json {
-                    return print_json(&rep);
+                    return print_json_with_structure(&rep, &case);
                 }
                 println!("{}", case.title);
                 println!(
@@ -476,6 +528,27 @@ fn run(command: Command) -> Result<(), Error> {
 }
 
 /// `--vary PATH=START:STOP:STEP` → the path and the values (stop inclusive).
+/// One line naming the structural formulation.
+fn structure_line(s: &report::StructureReport) -> String {
+    let hinges: Vec<String> = s
+        .hinges
+        .iter()
+        .map(|h| {
+            format!(
+                "{}: {} kinematics, {}",
+                h.component,
+                h.kinematics.as_str(),
+                if h.pad_width > 0.0 {
+                    format!("{} m pads", h.pad_width)
+                } else {
+                    "point attachments".to_string()
+                }
+            )
+        })
+        .collect();
+    format!("{} synthesis; {}", s.synthesis.as_str(), hinges.join("; "))
+}
+
 fn parse_vary(arg: &str) -> Result<(String, Vec<f64>), Error> {
     let bad = |why: &str| Error::input("--vary", format!("{arg:?}: {why}"));
     let (path, range) = arg

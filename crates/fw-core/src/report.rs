@@ -3,7 +3,8 @@
 
 use serde::Serialize;
 
-use crate::structure::Support;
+use crate::coupling::{HingeKinematics, Synthesis};
+use crate::structure::{ModeKind, Support};
 
 /// `fw modes`: component modes (and system modes once coupled).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -15,6 +16,58 @@ pub struct ModesReport {
     /// Natural modes of the coupled chain (absent for a single component).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub system: Option<SystemModesReport>,
+    /// The structural formulation used.
+    pub structure: StructureReport,
+    /// `fw modes --convergence`: system frequencies against component
+    /// modes and mesh.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub convergence: Option<ConvergenceReport>,
+}
+
+/// Which structural formulation produced the modes (JSON provenance).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StructureReport {
+    /// Component basis: `free_interface` (the paper) or `residual_flexibility`.
+    pub synthesis: Synthesis,
+    /// Hinge kinematics if every hinge has the same (`vertical` | `3d`), else null.
+    pub kinematics: Option<HingeKinematics>,
+    /// Pad width [m] if every hinge has the same, else null (0: points).
+    pub pad_width: Option<f64>,
+    /// Per hinge, in chain order.
+    pub hinges: Vec<HingeStructureReport>,
+}
+
+/// The formulation of one hinge.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HingeStructureReport {
+    /// The outboard component, which owns the hinge in the case file.
+    pub component: String,
+    /// `vertical` (Eq. 7) or `3d`.
+    pub kinematics: HingeKinematics,
+    /// Attachment pad width [m]; 0 for points.
+    pub pad_width: f64,
+}
+
+/// System frequencies of the case's formulation against the number of
+/// elastic component modes and the mesh refinement.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConvergenceReport {
+    /// One row per (component modes, mesh factor) pair.
+    pub runs: Vec<ConvergenceRun>,
+}
+
+/// One run of a [`ConvergenceReport`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConvergenceRun {
+    /// Elastic modes kept per component.
+    pub component_modes: usize,
+    /// Every component mesh multiplied by this factor in both directions.
+    pub mesh_factor: usize,
+    /// The lowest system frequencies [Hz] (up to `modes.system_modes`).
+    pub frequencies_hz: Vec<f64>,
+    /// Relative change of each frequency against the finest run (most
+    /// modes, finest mesh) [-].
+    pub relative_to_finest: Vec<f64>,
 }
 
 /// Natural modes of one component on its own.
@@ -28,6 +81,9 @@ pub struct ComponentModesReport {
     pub frequencies_hz: Vec<f64>,
     /// Whether each mode is a rigid-body mode.
     pub rigid: Vec<bool>,
+    /// What each basis vector is (`rigid`, `in_plane_rigid`, `elastic`,
+    /// `attachment`: attachment modes carry Ritz frequencies).
+    pub kind: Vec<ModeKind>,
     /// Unconstrained degrees of freedom of the plate model.
     pub dofs: usize,
 }
@@ -63,6 +119,8 @@ pub struct ModesStudyReport {
     /// Per value, the components whose plates had to be recomputed (empty
     /// when the parameter only enters the synthesis).
     pub recomputed_components: Vec<Vec<String>>,
+    /// The structural formulation (of the base case).
+    pub structure: StructureReport,
 }
 
 /// Render a table of frequencies, one column per group, for the terminal.

@@ -53,6 +53,23 @@ impl PyComponentModes {
         Array1::from(self.modes.rigid.clone()).into_pyarray(py)
     }
 
+    /// What each basis vector is: "rigid", "in_plane_rigid", "elastic" or
+    /// "attachment" (residual-flexibility attachment modes, Ritz frequencies).
+    #[getter]
+    fn kind(&self) -> Vec<String> {
+        self.modes
+            .kind
+            .iter()
+            .map(|k| match k {
+                fw_core::structure::ModeKind::Rigid => "rigid",
+                fw_core::structure::ModeKind::InPlaneRigid => "in_plane_rigid",
+                fw_core::structure::ModeKind::Elastic => "elastic",
+                _ => "attachment",
+            })
+            .map(str::to_string)
+            .collect()
+    }
+
     /// Mesh node coordinates (ζ, η) [m], shape (n_nodes, 2).
     #[getter]
     fn nodes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
@@ -155,7 +172,9 @@ impl PySystemModes {
     /// Mode `mode` (0-based) in the global frame xyz, per component: a list
     /// of dicts with `name`, `nodes_xyz` (n, 3) [m], `nodes_local` (n, 2)
     /// (ζ, η) [m], `elements` (m, 4), `normal` (3,), `w` (n,) normal
-    /// deflection [m/√kg], `displacement` (n, 3) = w·normal.
+    /// deflection [m/√kg], `u_zeta`, `u_eta` (n,) in-plane displacement
+    /// [m/√kg] (3-D hinge kinematics; zero otherwise), `displacement` (n, 3)
+    /// = R(θ) (u_ζ, u_η, w) (= w·normal without in-plane motion).
     fn shape<'py>(&self, py: Python<'py>, mode: usize) -> PyResult<Vec<Bound<'py, PyDict>>> {
         let (sys, comps, geo) = (
             self.system.clone(),
@@ -188,6 +207,8 @@ impl PySystemModes {
             )?;
             d.set_item("normal", c.normal.to_vec().into_pyarray(py))?;
             d.set_item("w", c.w.clone().into_pyarray(py))?;
+            d.set_item("u_zeta", c.u_zeta.clone().into_pyarray(py))?;
+            d.set_item("u_eta", c.u_eta.clone().into_pyarray(py))?;
             d.set_item(
                 "displacement",
                 Array2::from_shape_fn((n, 3), |(i, k)| c.displacement[i][k]).into_pyarray(py),

@@ -37,6 +37,25 @@ fn parse_solver(s: &str) -> PyResult<Solver> {
 #[pyclass(name = "SweepResult", module = "foldwing_rs", frozen)]
 pub struct PySweepResult {
     inner: SweepResult,
+    /// The case's structural formulation (`"structure"` in `to_dict()`).
+    structure: fw_core::report::StructureReport,
+}
+
+/// A report as JSON with the `"structure"` provenance object added (as
+/// `fw sweep --json` and `fw study --json` print it).
+fn with_structure<T: serde::Serialize>(
+    value: &T,
+    structure: &fw_core::report::StructureReport,
+) -> PyResult<serde_json::Value> {
+    let err = |e: serde_json::Error| PyValueError::new_err(e.to_string());
+    let mut v = serde_json::to_value(value).map_err(err)?;
+    if let Some(obj) = v.as_object_mut() {
+        obj.insert(
+            "structure".into(),
+            serde_json::to_value(structure).map_err(err)?,
+        );
+    }
+    Ok(v)
 }
 
 #[pymethods]
@@ -86,7 +105,7 @@ impl PySweepResult {
 
     /// The same document as `fw sweep --json`.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_dict(py, &self.inner)
+        to_dict(py, &with_structure(&self.inner, &self.structure)?)
     }
 
     fn __repr__(&self) -> String {
@@ -120,6 +139,7 @@ pub fn sweep(
     let scheme = parse_scheme(scheme)?;
     let solver = parse_solver(solver)?;
     let c = case.inner.clone();
+    let structure = fw_core::pipeline::structure_report(&c);
     let u: Vec<f64> = match speeds {
         Some(a) => a.as_array().to_vec(),
         None => {
@@ -130,7 +150,7 @@ pub fn sweep(
     let inner = py
         .detach(move || fw_core::pipeline::sweep(&c, &u, solver, scheme, &|_| {}))
         .py_err()?;
-    Ok(PySweepResult { inner })
+    Ok(PySweepResult { inner, structure })
 }
 
 /// The Eq. (20) pencil at one airspeed: eigenvalues z solve
@@ -281,6 +301,7 @@ pub fn study(
     let solver = parse_solver(solver)?;
     let vals = values.as_array().to_vec();
     let c = case.inner.clone();
+    let structure = fw_core::pipeline::structure_report(&c);
     let nan = f64::NAN;
     match quantity {
         "flutter" => {
@@ -288,8 +309,7 @@ pub fn study(
             let r = py
                 .detach(move || fw_core::pipeline::study_flutter(&c, &path, &v, solver, scheme))
                 .py_err()?;
-            let report =
-                serde_json::to_value(&r).map_err(|e| PyValueError::new_err(e.to_string()))?;
+            let report = with_structure(&r, &structure)?;
             Ok(PyStudyResult {
                 report,
                 values: vals,

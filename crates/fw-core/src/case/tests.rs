@@ -172,3 +172,57 @@ fn speed_grid_is_inclusive() {
     assert!((s[140] - 40.0).abs() < 1e-12);
     assert_eq!(speed_grid(1.0, 1.0, 0.5), vec![1.0]);
 }
+
+#[test]
+fn structure_keys_default_to_the_converged_formulation_and_duke_pins_the_paper() {
+    use crate::coupling::{HingeKinematics, Synthesis};
+    let d = Case::duke();
+    assert_eq!(d.modes.synthesis, Synthesis::FreeInterface);
+    for c in &d.components[1..] {
+        let h = c.hinge.as_ref().unwrap();
+        assert_eq!(h.pad_width, 0.0);
+        assert_eq!(h.kinematics, HingeKinematics::Vertical);
+    }
+    // Strip the three keys: the schema defaults are the converged choices.
+    let text = DUKE_TOML
+        .replace("synthesis = \"free_interface\"", "")
+        .replace(", pad_width = 0.0, kinematics = \"vertical\"", "");
+    let c = Case::from_toml_str(&text).unwrap();
+    assert_eq!(c.modes.synthesis, Synthesis::ResidualFlexibility);
+    let h = c.components[1].hinge.as_ref().unwrap();
+    assert_eq!(h.pad_width, 0.01);
+    assert_eq!(h.kinematics, HingeKinematics::ThreeD);
+    let again = Case::from_toml_str(&c.to_toml()).unwrap();
+    assert_eq!(c, again);
+}
+
+#[test]
+fn bad_structure_keys_name_their_path() {
+    let (p, r) = err_path(Case::duke().with_overrides(&[ov("B.hinge.pad_width", "0.02")]));
+    assert_eq!(p, "components[1].hinge.pad_width");
+    assert!(
+        r.contains(
+            "pad of 0.02 m around point 0.0081 m extends beyond the hinge chord [0, 0.24384] m"
+        ),
+        "{r}"
+    );
+    let (p, r) = err_path(Case::duke().with_overrides(&[ov("C.hinge.pad_width", "0.05")]));
+    assert_eq!(p, "components[2].hinge.pad_width");
+    assert!(r.contains("overlap") || r.contains("beyond"), "{r}");
+    // Overlap without leaving the chord: points 0.05 and 0.058 with 0.01 m pads.
+    let (p, r) = err_path(Case::duke().with_overrides(&[
+        ov("C.hinge.points", "[0.02, 0.05, 0.058]"),
+        ov("C.hinge.pad_width", "0.01"),
+    ]));
+    assert_eq!(p, "components[2].hinge.pad_width");
+    assert!(r.contains("overlap"), "{r}");
+    let (p, r) = err_path(Case::duke().with_overrides(&[ov("B.hinge.pad_width", "-0.001")]));
+    assert_eq!(p, "components[1].hinge.pad_width");
+    assert!(r.contains("non-negative"), "{r}");
+    let (p, r) = err_path(Case::duke().with_overrides(&[ov("B.hinge.kinematics", "planar")]));
+    assert_eq!(p, "components[1].hinge.kinematics");
+    assert!(r.contains("vertical") && r.contains("3d"), "{r}");
+    let (p, r) = err_path(Case::duke().with_overrides(&[ov("modes.synthesis", "craig_bampton")]));
+    assert_eq!(p, "modes.synthesis");
+    assert!(r.contains("residual_flexibility"), "{r}");
+}

@@ -8,7 +8,13 @@
 //!
 //! (Eq. 3 with q = Π_r), a transverse deflection along the component normal
 //! ξ_k; its global displacement vector is `w_k n_k` with
-//! `n_k = R_x(θ_k) (0, 0, 1)ᵀ = (0, −sin θ_k, cos θ_k)` (Eqs. 1–2). Units:
+//! `n_k = R_x(θ_k) (0, 0, 1)ᵀ = (0, −sin θ_k, cos θ_k)` (Eqs. 1–2). With 3-D
+//! hinge kinematics the in-plane rigid modes add an in-plane displacement
+//! (u_ζ, u_η), and the global vector is `R_x(θ_k) (u_ζ, u_η, w)`.
+//! The lattice needs only the normal displacement w (and its slope): a
+//! flat component's in-plane rigid motion moves its panels within their own
+//! plane, adding no normal displacement, so [`sample_system_modes`] keeps
+//! w. Units:
 //! per unit system modal coordinate ν_r with unit modal mass, so w is in
 //! m/√kg and the slopes in 1/√kg.
 //!
@@ -46,7 +52,13 @@ pub struct ComponentShape {
     pub dw_dzeta: Vec<f64>,
     /// Slope ∂w/∂η at each node [1/√kg].
     pub dw_deta: Vec<f64>,
-    /// Displacement vector w n_k at each node, global frame [m/√kg].
+    /// In-plane displacement u_ζ at each node [m/√kg] (non-zero only with
+    /// the in-plane rigid modes of 3-D hinge kinematics).
+    pub u_zeta: Vec<f64>,
+    /// In-plane displacement u_η at each node [m/√kg].
+    pub u_eta: Vec<f64>,
+    /// Displacement vector `R_x(θ_k) (u_ζ, u_η, w)` at each node, global
+    /// frame [m/√kg] (`w n_k` when there is no in-plane motion).
     pub displacement: Vec<Vec3>,
 }
 
@@ -93,6 +105,18 @@ pub fn mode_shape_3d(
             }
         }
         let [w, dw_dzeta, dw_deta] = field;
+        let mut u_zeta = vec![0.0; n_nodes];
+        let mut u_eta = vec![0.0; n_nodes];
+        for (i, a) in coef.iter().enumerate() {
+            if c.inplane[i] == [0.0; 3] {
+                continue;
+            }
+            for (node, p) in c.mesh.nodes.iter().enumerate() {
+                let u = c.inplane_at(i, p[0], p[1]);
+                u_zeta[node] += a * u[0];
+                u_eta[node] += a * u[1];
+            }
+        }
         let nrm = g.normal();
         out.push(ComponentShape {
             name: g.name.clone(),
@@ -105,10 +129,17 @@ pub fn mode_shape_3d(
                 .collect(),
             elements: c.mesh.elements.clone(),
             normal: nrm,
-            displacement: w
-                .iter()
-                .map(|&x| [x * nrm[0], x * nrm[1], x * nrm[2]])
+            displacement: (0..n_nodes)
+                .map(|i| {
+                    if u_zeta[i] == 0.0 && u_eta[i] == 0.0 {
+                        [w[i] * nrm[0], w[i] * nrm[1], w[i] * nrm[2]]
+                    } else {
+                        g.direction_to_global([u_zeta[i], u_eta[i], w[i]])
+                    }
+                })
                 .collect(),
+            u_zeta,
+            u_eta,
             w,
             dw_dzeta,
             dw_deta,
@@ -153,7 +184,8 @@ impl ModeShape3d {
     /// `zeta, eta` [m] local, `x, y, z` [m] global node position, `w`
     /// [m/√kg] the deflection along the component normal, `dw_dzeta`,
     /// `dw_deta` [1/√kg] its local slopes, `ux, uy, uz` [m/√kg] the global
-    /// displacement vector w·n (unit modal mass). Numbers in `{:e}` form
+    /// displacement vector `R_x(θ) (u_ζ, u_η, w)` (= w·n without the
+    /// in-plane motion of 3-D kinematics; unit modal mass). Numbers in `{:e}` form
     /// with 12 significant digits.
     pub fn to_csv(&self) -> String {
         let mut s = String::new();

@@ -24,7 +24,10 @@ use crate::case::Case;
 use crate::coupling::{CouplingParams, SystemModes, basis_options, synthesize};
 use crate::error::{Error, Result};
 use crate::geometry::Geometry;
-use crate::report::{ComponentModesReport, ModesReport, ModesStudyReport, SystemModesReport};
+use crate::report::{
+    ComponentModesReport, ConvergenceReport, ConvergenceRun, HingeStructureReport, ModesReport,
+    ModesStudyReport, StructureReport, SystemModesReport,
+};
 use crate::structure::{
     BasisOptions, LanczosParams, PlateMesh, PlateModes, component_basis, plate_modes,
 };
@@ -132,6 +135,7 @@ pub fn modes_report_from(
             support: case.support(i),
             frequencies_hz: m.frequencies_hz(),
             rigid: m.rigid.clone(),
+            kind: m.kind.clone(),
             dofs: m.dofs.n_equations,
         })
         .collect();
@@ -141,7 +145,100 @@ pub fn modes_report_from(
         system: system
             .filter(|_| case.components.len() > 1)
             .map(|s| system_report(case, s)),
+        structure: structure_report(case),
+        convergence: None,
     }
+}
+
+/// The structural formulation of a case (the `"structure"` JSON object).
+pub fn structure_report(case: &Case) -> StructureReport {
+    let hinges: Vec<HingeStructureReport> = case
+        .components
+        .iter()
+        .filter_map(|c| {
+            c.hinge.as_ref().map(|h| HingeStructureReport {
+                component: c.name.clone(),
+                kinematics: h.kinematics,
+                pad_width: h.pad_width,
+            })
+        })
+        .collect();
+    let uniform = |f: &dyn Fn(&HingeStructureReport) -> bool| hinges.iter().all(f);
+    let kinematics = hinges
+        .first()
+        .map(|h| h.kinematics)
+        .filter(|k| uniform(&|h| h.kinematics == *k));
+    let pad_width = hinges
+        .first()
+        .map(|h| h.pad_width)
+        .filter(|b| uniform(&|h| h.pad_width == *b));
+    StructureReport {
+        synthesis: case.modes.synthesis,
+        kinematics,
+        pad_width,
+        hinges,
+    }
+}
+
+/// System frequencies of `case`'s formulation against the elastic modes
+/// kept per component (`mode_counts`, e.g. 10/20/40) and a mesh
+/// refinement factor (`mesh_factors`, e.g. 1, 2: every component mesh
+/// multiplied in both directions) — every pair, the finest (last of
+/// each) as the yardstick of `relative_to_finest`. What `fw modes
+/// --convergence` prints.
+///
+/// Errors: as [`modes`]; [`Error::Input`] for a refined mesh beyond the
+/// case limits (its key path).
+pub fn convergence_report(
+    case: &Case,
+    mode_counts: &[usize],
+    mesh_factors: &[usize],
+) -> Result<ConvergenceReport> {
+    let mut runs = Vec::new();
+    for &f in mesh_factors {
+        let mut over = Vec::new();
+        for c in &case.components {
+            over.push((
+                format!("{}.mesh", c.name),
+                toml::Value::Array(vec![
+                    toml::Value::Integer((c.mesh[0] * f) as i64),
+                    toml::Value::Integer((c.mesh[1] * f) as i64),
+                ]),
+            ));
+        }
+        for &n in mode_counts {
+            let mut o = over.clone();
+            o.push((
+                "modes.component_modes".into(),
+                toml::Value::Integer(n as i64),
+            ));
+            let c = case.with_values(&o)?;
+            let comps = component_modes(&c)?;
+            let freqs = if c.components.len() > 1 {
+                system_modes(&c, &comps)?.frequencies_hz()
+            } else {
+                comps[0].frequencies_hz()
+            };
+            let r = case.modes.system_modes.min(freqs.len());
+            runs.push(ConvergenceRun {
+                component_modes: n,
+                mesh_factor: f,
+                frequencies_hz: freqs[..r].to_vec(),
+                relative_to_finest: Vec::new(),
+            });
+        }
+    }
+    if let Some(finest) = runs.last().map(|r| r.frequencies_hz.clone()) {
+        for r in &mut runs {
+            r.relative_to_finest = r
+                .frequencies_hz
+                .iter()
+                .zip(&finest)
+                .map(|(a, b)| if *b > 0.0 { (a - b) / b } else { 0.0 })
+                .collect();
+        }
+    }
+    Ok(ConvergenceReport { runs })
 }
 
 /// The system part of the `fw modes` document.
@@ -254,6 +351,7 @@ pub fn study_modes(case: &Case, path: &str, values: &[f64]) -> Result<ModesStudy
         frequencies_hz: Vec::with_capacity(values.len()),
         mechanism: Vec::with_capacity(values.len()),
         recomputed_components: Vec::with_capacity(values.len()),
+        structure: structure_report(case),
     };
     for (c, (s, recomputed)) in cases.iter().zip(results) {
         rep.frequencies_hz.push(s.frequencies_hz());

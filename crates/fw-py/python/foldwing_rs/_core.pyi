@@ -61,6 +61,10 @@ class ComponentModes:
     def rigid(self) -> npt.NDArray[np.bool_]:
         """(n_modes,) True for the rigid-body modes of a free plate."""
     @property
+    def kind(self) -> list[str]:
+        """Per mode: "rigid", "in_plane_rigid", "elastic" or "attachment"
+        (residual-flexibility attachment modes carry Ritz frequencies)."""
+    @property
     def nodes(self) -> npt.NDArray[np.float64]:
         """(n_nodes, 2) node coordinates (zeta, eta) [m]."""
     @property
