@@ -15,8 +15,9 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fw_core::case::Case;
+use fw_core::pipeline;
 use fw_core::structure::eigen::dense_eigenvalues;
-use fw_core::structure::{LanczosParams, assemble, plate_modes};
+use fw_core::structure::{LanczosParams, assemble, component_basis, plate_modes};
 
 fn bench_plate_modes(c: &mut Criterion) {
     let spec = Case::duke().plate_spec(1);
@@ -29,6 +30,29 @@ fn bench_plate_modes(c: &mut Criterion) {
         b.iter(|| {
             let modes = plate_modes(black_box(&spec), 10, &params).unwrap();
             assert_eq!(modes.n_modes(), 13);
+            modes
+        })
+    });
+    // Issue 13 goal: the converged basis (10 elastic modes + rigid + in-plane
+    // rigid + residual-flexibility attachment modes of B's two hinges with
+    // 0.01 m pads, 3-D kinematics) within 2× `sparse_lanczos_13_modes`.
+    let converged = Case::duke()
+        .with_overrides(
+            &[
+                ("modes.synthesis", "residual_flexibility"),
+                ("B.hinge.pad_width", "0.01"),
+                ("C.hinge.pad_width", "0.01"),
+                ("B.hinge.kinematics", "3d"),
+                ("C.hinge.kinematics", "3d"),
+            ]
+            .map(|(a, b)| (a.to_string(), b.to_string())),
+        )
+        .unwrap();
+    let options = pipeline::all_basis_options(&converged).unwrap().remove(1);
+    group.bench_function("converged_basis_with_attachment_modes", |b| {
+        b.iter(|| {
+            let modes = component_basis(black_box(&spec), 10, &options, &params).unwrap();
+            assert!(modes.n_modes() > 16);
             modes
         })
     });

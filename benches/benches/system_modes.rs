@@ -57,6 +57,35 @@ fn bench_system_modes(c: &mut Criterion) {
         b.iter(|| mode_shape_3d(&g, black_box(&comps), &sys, 0).unwrap())
     });
     group.finish();
+
+    // Issue 13 goal: the converged formulation (residual-flexibility
+    // attachment modes, 0.01 m pads, 3-D kinematics) ≤ 5 ms per
+    // configuration once the component bases exist.
+    let converged = Case::duke()
+        .with_overrides(
+            &[
+                ("modes.synthesis", "residual_flexibility"),
+                ("B.hinge.pad_width", "0.01"),
+                ("C.hinge.pad_width", "0.01"),
+                ("B.hinge.kinematics", "3d"),
+                ("C.hinge.kinematics", "3d"),
+            ]
+            .map(|(a, b)| (a.to_string(), b.to_string())),
+        )
+        .unwrap();
+    let comps = pipeline::component_modes(&converged).unwrap();
+    let fold: Vec<Case> = [0.0, 30.0, 60.0]
+        .iter()
+        .map(|&t| pipeline::case_with_value(&converged, "C.fold_angle", t).unwrap())
+        .collect();
+    let mut group = c.benchmark_group("system_modes_duke_converged");
+    group.bench_function("fold_angle_change", |b| {
+        b.iter(|| {
+            i = (i + 1) % 3;
+            synthesize(&Geometry::from_case(&fold[i]), black_box(&comps), &params).unwrap()
+        })
+    });
+    group.finish();
 }
 
 criterion_group!(benches, bench_system_modes);
