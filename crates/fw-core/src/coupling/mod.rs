@@ -69,9 +69,24 @@
 //! The rigid-body modes of a chain whose first component is free are
 //! reported the same way.
 //!
+//! # The converged formulation (issue 13)
+//! Selected in the case (`modes.synthesis`, `hinge.pad_width`,
+//! `hinge.kinematics`; the embedded duke case keeps the paper's choices):
+//! - the component bases are augmented by residual-flexibility attachment
+//!   modes at every interface functional ([`crate::structure::attachment`],
+//!   [`basis_options`]); the augmented bases are still mass-normalised with
+//!   diagonal modal stiffness, so Eqs. (4)–(5) and everything above hold
+//!   unchanged;
+//! - attachments become pads, their translations tied at Gauss points and
+//!   their springs on the pad-averaged rotation ([`interface`]);
+//! - `"3d"` kinematics replaces Eq. (7) by full 3-D displacement continuity
+//!   at each tie point, with the in-plane rigid modes of free components.
+//!
 //! The component modes are computed once per plate; [`synthesize`] only
 //! samples them at the attachment points, so a change of fold angle or hinge
-//! stiffness never recomputes a plate (the paper's point; see
+//! stiffness never recomputes a plate (the paper's point; with residual
+//! flexibility a change of attachment points or pad width recomputes the
+//! attachment modes of the two plates of that hinge; see
 //! [`crate::pipeline::study_modes`]).
 //!
 //! System mode shapes in the global frame (for plotting and the aerodynamic

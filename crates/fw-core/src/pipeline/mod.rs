@@ -277,8 +277,9 @@ pub fn case_with_value(case: &Case, path: &str, value: f64) -> Result<Case> {
 }
 
 /// Component modes of `varied`, reusing `base_modes[i]` (those of `base`)
-/// for every component whose plate and mode count `varied` leaves
-/// unchanged; also returns the indices of the recomputed components.
+/// for every component whose plate, mode count and basis options
+/// (attachment loads, in-plane modes) `varied` leaves unchanged; also
+/// returns the indices of the recomputed components.
 pub fn component_modes_reusing(
     base: &Case,
     base_modes: &[PlateModes],
