@@ -9,7 +9,8 @@
 //! `component,node,zeta,eta,x,y,z,w,dw_dzeta,dw_deta,ux,uy,uz` and one row
 //! per structural mesh node of every component: local (ζ, η) [m], global
 //! position (x, y, z) [m], the normal deflection w and its local slopes, and
-//! the global displacement vector w·n (unit modal mass: m/√kg and 1/√kg).
+//! the global displacement vector R(θ)(u_ζ, u_η, w) — w·n where the plate
+//! has no in-plane motion (unit modal mass: m/√kg and 1/√kg).
 //! See `fw_core::coupling::ModeShape3d::to_csv`.
 
 use std::path::{Path, PathBuf};
@@ -35,17 +36,26 @@ pub struct ModesCmd {
     /// (mode_01.csv, …): header
     /// component,node,zeta,eta,x,y,z,w,dw_dzeta,dw_deta,ux,uy,uz — per
     /// mesh node, local (zeta, eta) and global (x, y, z) position [m],
-    /// normal deflection w and its slopes, global displacement w·n
-    /// (unit modal mass, m/sqrt(kg)); three leading '#' lines give the
-    /// mode number and frequency.
+    /// normal deflection w and its slopes, global displacement
+    /// R(theta) (u_zeta, u_eta, w) (= w·n without the in-plane motion of
+    /// 3-D hinges; unit modal mass, m/sqrt(kg)); three leading '#' lines
+    /// give the mode number and frequency.
     #[arg(long, value_name = "DIR")]
     shapes: Option<PathBuf>,
+    /// Also compute the system frequencies with 10/20/40 elastic modes
+    /// per component on the case mesh and on a mesh twice as fine, in
+    /// the case's formulation (JSON: "convergence").
+    #[arg(long)]
+    convergence: bool,
 }
 
 impl ModesCmd {
     pub fn run(self) -> Result<(), Error> {
         let case = self.input.load()?;
-        let (comps, sys, rep) = pipeline::modes(&case)?;
+        let (comps, sys, mut rep) = pipeline::modes(&case)?;
+        if self.convergence {
+            rep.convergence = Some(pipeline::convergence_report(&case, &[10, 20, 40], &[1, 2])?);
+        }
         if let Some(dir) = &self.shapes {
             let sys = match &sys {
                 Some(s) => s.clone(),
@@ -94,6 +104,7 @@ fn table(case: &Case, rep: &ModesReport) -> String {
             let _ = writeln!(out, "{}: {} dofs", c.name, c.dofs);
         }
     }
+    let _ = writeln!(out, "Structure: {}", structure_line(&rep.structure));
     if let Some(s) = &rep.system {
         let _ = writeln!(out);
         let _ = writeln!(
@@ -115,7 +126,52 @@ fn table(case: &Case, rep: &ModesReport) -> String {
             );
         }
     }
+    if let Some(c) = &rep.convergence {
+        let _ = writeln!(out);
+        let _ = writeln!(
+            out,
+            "Convergence of the system frequencies [Hz] ({}); N = elastic modes per \
+             component, mesh = factor on every component mesh; the last column is the yardstick:",
+            structure_line(&rep.structure)
+        );
+        let headers: Vec<String> = c
+            .runs
+            .iter()
+            .map(|r| format!("N={} mesh x{}", r.component_modes, r.mesh_factor))
+            .collect();
+        let columns: Vec<Vec<f64>> = c.runs.iter().map(|r| r.frequencies_hz.clone()).collect();
+        out.push_str(&report::frequency_table(&headers, &columns));
+        let _ = writeln!(out, "Largest relative change against the finest run:");
+        for (h, r) in headers.iter().zip(&c.runs) {
+            let worst = r
+                .relative_to_finest
+                .iter()
+                .fold(0.0f64, |a, x| a.max(x.abs()));
+            let _ = writeln!(out, "  {h:>16}: {worst:.2e}");
+        }
+    }
     out
+}
+
+/// One line naming the structural formulation.
+fn structure_line(s: &report::StructureReport) -> String {
+    let hinges: Vec<String> = s
+        .hinges
+        .iter()
+        .map(|h| {
+            format!(
+                "{}: {} kinematics, {}",
+                h.component,
+                h.kinematics.as_str(),
+                if h.pad_width > 0.0 {
+                    format!("{} m pads", h.pad_width)
+                } else {
+                    "point attachments".to_string()
+                }
+            )
+        })
+        .collect();
+    format!("{} synthesis; {}", s.synthesis.as_str(), hinges.join("; "))
 }
 
 /// Write the retained system modes as CSV files (format: module doc).

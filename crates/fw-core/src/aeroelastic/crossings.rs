@@ -226,5 +226,6 @@ pub(super) fn finish(
         evaluations,
         solver,
         aero_order: 0,
+        structure: None,
     })
 }

@@ -99,7 +99,9 @@ pub fn sweep(
     let system = super::system_modes(case, &comps)?;
     let basis = aero_basis(case, &comps, solver)?;
     let model = flutter_model(case, &system, &basis)?;
-    sweep_model(&model, case.flow.density, speeds, scheme, progress)
+    let mut r = sweep_model(&model, case.flow.density, speeds, scheme, progress)?;
+    r.structure = Some(super::structure_report(case));
+    Ok(r)
 }
 
 /// The sweep of a built flutter model: the fast path when it holds the
@@ -202,6 +204,7 @@ pub fn study_flutter(
         critical: results.iter().map(|r| r.critical.clone()).collect(),
         divergence: results.iter().map(|r| r.divergence.clone()).collect(),
         flutter: results.into_iter().map(|r| r.flutter).collect(),
+        structure: super::structure_report(case),
     })
 }
 

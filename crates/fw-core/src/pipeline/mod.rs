@@ -21,11 +21,18 @@ pub use flutter::{
 };
 
 use crate::case::Case;
-use crate::coupling::{CouplingParams, ModeShape3d, SystemModes, mode_shape_3d, synthesize};
+use crate::coupling::{
+    CouplingParams, ModeShape3d, SystemModes, basis_options, mode_shape_3d, synthesize,
+};
 use crate::error::{Error, Result};
 use crate::geometry::Geometry;
-use crate::report::{ComponentModesReport, ModesReport, ModesStudyReport, SystemModesReport};
-use crate::structure::{LanczosParams, PlateModes, plate_modes};
+use crate::report::{
+    ComponentModesReport, ConvergenceReport, ConvergenceRun, HingeStructureReport, ModesReport,
+    ModesStudyReport, StructureReport, SystemModesReport,
+};
+use crate::structure::{
+    BasisOptions, LanczosParams, PlateMesh, PlateModes, component_basis, plate_modes,
+};
 
 /// Prefix the key path of an input error with the component's path.
 fn in_component(i: usize, e: Error) -> Error {
@@ -35,25 +42,48 @@ fn in_component(i: usize, e: Error) -> Error {
     }
 }
 
-/// Natural modes of every component on its own (the structure stage), in
+/// The component bases of every component (the structure stage), in
 /// parallel over components: `modes.component_modes` elastic modes each,
-/// plus the three rigid-body modes of a free plate.
+/// plus the three rigid-body modes of a free plate; with
+/// `modes.synthesis = "residual_flexibility"` the residual-flexibility
+/// attachment modes of its hinges, and with a `"3d"` hinge on a free plate
+/// its in-plane rigid modes ([`crate::coupling::basis_options`]).
 pub fn component_modes(case: &Case) -> Result<Vec<PlateModes>> {
     let n = case.modes.component_modes;
     let params = LanczosParams::default();
+    let options = all_basis_options(case)?;
     (0..case.components.len())
         .into_par_iter()
-        .map(|i| component_modes_of(case, i, n, &params))
+        .map(|i| component_modes_of(case, i, n, &options[i], &params))
         .collect()
+}
+
+/// The basis options of every component of `case` (the attachment loads
+/// depend on the hinges and on both meshes along each hinge).
+pub fn all_basis_options(case: &Case) -> Result<Vec<BasisOptions>> {
+    let geometry = Geometry::from_case(case);
+    let meshes = (0..case.components.len())
+        .map(|i| PlateMesh::new(&case.plate_spec(i)).map_err(|e| in_component(i, e)))
+        .collect::<Result<Vec<_>>>()?;
+    let refs: Vec<&PlateMesh> = meshes.iter().collect();
+    let params = CouplingParams::default();
+    Ok((0..case.components.len())
+        .map(|k| basis_options(&geometry, &refs, k, case.modes.synthesis, &params))
+        .collect())
 }
 
 fn component_modes_of(
     case: &Case,
     i: usize,
     n: usize,
+    options: &BasisOptions,
     params: &LanczosParams,
 ) -> Result<PlateModes> {
-    plate_modes(&case.plate_spec(i), n, params).map_err(|e| in_component(i, e))
+    if options == &BasisOptions::default() {
+        plate_modes(&case.plate_spec(i), n, params).map_err(|e| in_component(i, e))
+    } else {
+        component_basis(&case.plate_spec(i), n, options, params).map_err(|e| in_component(i, e))
+    }
 }
 
 /// Natural modes of the coupled chain (coupling stage, Eqs. 3–9) from the
@@ -107,6 +137,7 @@ pub fn modes_report_from(
             support: case.support(i),
             frequencies_hz: m.frequencies_hz(),
             rigid: m.rigid.clone(),
+            kind: m.kind.clone(),
             dofs: m.dofs.n_equations,
         })
         .collect();
@@ -116,7 +147,100 @@ pub fn modes_report_from(
         system: system
             .filter(|_| case.components.len() > 1)
             .map(|s| system_report(case, s)),
+        structure: structure_report(case),
+        convergence: None,
     }
+}
+
+/// The structural formulation of a case (the `"structure"` JSON object).
+pub fn structure_report(case: &Case) -> StructureReport {
+    let hinges: Vec<HingeStructureReport> = case
+        .components
+        .iter()
+        .filter_map(|c| {
+            c.hinge.as_ref().map(|h| HingeStructureReport {
+                component: c.name.clone(),
+                kinematics: h.kinematics,
+                pad_width: h.pad_width,
+            })
+        })
+        .collect();
+    let uniform = |f: &dyn Fn(&HingeStructureReport) -> bool| hinges.iter().all(f);
+    let kinematics = hinges
+        .first()
+        .map(|h| h.kinematics)
+        .filter(|k| uniform(&|h| h.kinematics == *k));
+    let pad_width = hinges
+        .first()
+        .map(|h| h.pad_width)
+        .filter(|b| uniform(&|h| h.pad_width == *b));
+    StructureReport {
+        synthesis: case.modes.synthesis,
+        kinematics,
+        pad_width,
+        hinges,
+    }
+}
+
+/// System frequencies of `case`'s formulation against the elastic modes
+/// kept per component (`mode_counts`, e.g. 10/20/40) and a mesh
+/// refinement factor (`mesh_factors`, e.g. 1, 2: every component mesh
+/// multiplied in both directions) — every pair, the finest (last of
+/// each) as the yardstick of `relative_to_finest`. What `fw modes
+/// --convergence` prints.
+///
+/// Errors: as [`modes`]; [`Error::Input`] for a refined mesh beyond the
+/// case limits (its key path).
+pub fn convergence_report(
+    case: &Case,
+    mode_counts: &[usize],
+    mesh_factors: &[usize],
+) -> Result<ConvergenceReport> {
+    let mut runs = Vec::new();
+    for &f in mesh_factors {
+        let mut over = Vec::new();
+        for c in &case.components {
+            over.push((
+                format!("{}.mesh", c.name),
+                toml::Value::Array(vec![
+                    toml::Value::Integer((c.mesh[0] * f) as i64),
+                    toml::Value::Integer((c.mesh[1] * f) as i64),
+                ]),
+            ));
+        }
+        for &n in mode_counts {
+            let mut o = over.clone();
+            o.push((
+                "modes.component_modes".into(),
+                toml::Value::Integer(n as i64),
+            ));
+            let c = case.with_values(&o)?;
+            let comps = component_modes(&c)?;
+            let freqs = if c.components.len() > 1 {
+                system_modes(&c, &comps)?.frequencies_hz()
+            } else {
+                comps[0].frequencies_hz()
+            };
+            let r = case.modes.system_modes.min(freqs.len());
+            runs.push(ConvergenceRun {
+                component_modes: n,
+                mesh_factor: f,
+                frequencies_hz: freqs[..r].to_vec(),
+                relative_to_finest: Vec::new(),
+            });
+        }
+    }
+    if let Some(finest) = runs.last().map(|r| r.frequencies_hz.clone()) {
+        for r in &mut runs {
+            r.relative_to_finest = r
+                .frequencies_hz
+                .iter()
+                .zip(&finest)
+                .map(|(a, b)| if *b > 0.0 { (a - b) / b } else { 0.0 })
+                .collect();
+        }
+    }
+    Ok(ConvergenceReport { runs })
 }
 
 /// The system part of the `fw modes` document.
@@ -170,8 +294,9 @@ pub fn case_with_value(case: &Case, path: &str, value: f64) -> Result<Case> {
 }
 
 /// Component modes of `varied`, reusing `base_modes[i]` (those of `base`)
-/// for every component whose plate and mode count `varied` leaves
-/// unchanged; also returns the indices of the recomputed components.
+/// for every component whose plate, mode count and basis options
+/// (attachment loads, in-plane modes) `varied` leaves unchanged; also
+/// returns the indices of the recomputed components.
 pub fn component_modes_reusing(
     base: &Case,
     base_modes: &[PlateModes],
@@ -179,6 +304,8 @@ pub fn component_modes_reusing(
 ) -> Result<(Vec<PlateModes>, Vec<usize>)> {
     let n = varied.modes.component_modes;
     let params = LanczosParams::default();
+    let base_options = all_basis_options(base)?;
+    let options = all_basis_options(varied)?;
     let same_count = base.components.len() == varied.components.len()
         && base_modes.len() == base.components.len();
     let mut recomputed = Vec::new();
@@ -186,17 +313,19 @@ pub fn component_modes_reusing(
     for (i, modes) in base_modes.iter().enumerate().take(varied.components.len()) {
         let reuse = same_count
             && base.modes.component_modes == n
-            && base.plate_spec(i) == varied.plate_spec(i);
+            && base.plate_spec(i) == varied.plate_spec(i)
+            && base_options[i] == options[i];
         if reuse {
             out.push(modes.clone());
         } else {
-            out.push(component_modes_of(varied, i, n, &params)?);
+            out.push(component_modes_of(varied, i, n, &options[i], &params)?);
             recomputed.push(i);
         }
     }
     // Components beyond the base chain (a study cannot add any, but be total).
-    for i in base_modes.len().min(varied.components.len())..varied.components.len() {
-        out.push(component_modes_of(varied, i, n, &params)?);
+    let start = base_modes.len().min(varied.components.len());
+    for (i, opt) in options.iter().enumerate().skip(start) {
+        out.push(component_modes_of(varied, i, n, opt, &params)?);
         recomputed.push(i);
     }
     Ok((out, recomputed))
@@ -240,6 +369,7 @@ pub fn study_modes(case: &Case, path: &str, values: &[f64]) -> Result<ModesStudy
         frequencies_hz: Vec::with_capacity(values.len()),
         mechanism: Vec::with_capacity(values.len()),
         recomputed_components: Vec::with_capacity(values.len()),
+        structure: structure_report(case),
     };
     for (c, (s, recomputed)) in cases.iter().zip(results) {
         rep.frequencies_hz.push(s.frequencies_hz());

@@ -6,6 +6,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::aeroelastic::Solver;
 
+use super::StructureReport;
+
 /// Direction of a damping zero crossing of a branch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -102,6 +104,10 @@ pub struct SweepResult {
     /// Order of the aerodynamic model: the lattice states (wing + wake
     /// elements), all of them on both paths.
     pub aero_order: usize,
+    /// The structural formulation of the case swept (set by the pipeline
+    /// runs of a case; absent for a sweep of a bare model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub structure: Option<StructureReport>,
 }
 
 /// Critical flutter (and divergence) against one parameter: the JSON of
@@ -118,4 +124,6 @@ pub struct FlutterStudy {
     pub divergence: Vec<Option<Divergence>>,
     /// Every flutter crossing per value (onsets and offsets, hump modes).
     pub flutter: Vec<Vec<FlutterPoint>>,
+    /// The structural formulation of the base case.
+    pub structure: StructureReport,
 }
