@@ -74,7 +74,7 @@ mesh = [4, 8]
 
 /// The paper's formulation (free-interface modes, points, Eq. 7), pinned by
 /// the case keys: new cases default to the converged formulation
-/// (tests/tests/consistency_split_plate.rs covers that one).
+/// (tests/consistency/split_plate.rs covers that one).
 fn cut(n: usize) -> Case {
     Case::from_toml_str(&format!(
         r#"

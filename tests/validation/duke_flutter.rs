@@ -87,6 +87,52 @@ fn fmt_critical(c: &Option<Critical>) -> String {
     }
 }
 
+/// The duke case `case` in the converged structural formulation.
+fn converged_case(case: &Case) -> Case {
+    let o: Vec<(String, String)> = [
+        ("modes.synthesis", "\"residual_flexibility\""),
+        ("B.hinge.pad_width", "0.01"),
+        ("C.hinge.pad_width", "0.01"),
+        ("B.hinge.kinematics", "\"3d\""),
+        ("C.hinge.kinematics", "\"3d\""),
+    ]
+    .iter()
+    .map(|(k, v)| (k.to_string(), v.to_string()))
+    .collect();
+    case.with_overrides(&o).unwrap()
+}
+
+/// One table row of a sweep of `case` over its speeds: the critical point
+/// and every crossing; and the critical point.
+fn sweep_row(case: &Case) -> (String, Option<Critical>) {
+    let r = pipeline::sweep(case, &case.speeds(), Solver::Fast, Scheme::Exact, &|_| {}).unwrap();
+    let mut crossings: Vec<String> = r
+        .flutter
+        .iter()
+        .map(|f| {
+            format!(
+                "b{} {} {:.2} m/s {:.1} Hz",
+                f.branch + 1,
+                f.kind,
+                f.speed,
+                f.frequency_hz
+            )
+        })
+        .collect();
+    if let Some(d) = &r.divergence {
+        crossings.push(format!("divergence {:.2} m/s", d.speed));
+    }
+    let crossings = if crossings.is_empty() {
+        "-".to_string()
+    } else {
+        crossings.join("; ")
+    };
+    (
+        format!("{} | {crossings}", fmt_critical(&r.critical)),
+        r.critical,
+    )
+}
+
 /// Least-squares slope of the finite critical speeds against the values.
 fn slope(values: &[f64], study: &FlutterStudy) -> f64 {
     let pts: Vec<(f64, f64)> = values
@@ -122,38 +168,50 @@ fn generate() -> (String, Vec<f64>) {
          | θ_C | foldwing critical | all crossings | paper (Sec. IV.B, published) |\n|---|---|---|---|\n",
         speeds[0], speeds[1], speeds[2]
     );
+    let mut critical = Vec::new();
     for (theta, paper) in PAPER {
         let case = pipeline::case_with_value(&duke, "C.fold_angle", theta).unwrap();
-        let r =
-            pipeline::sweep(&case, &case.speeds(), Solver::Fast, Scheme::Exact, &|_| {}).unwrap();
-        assert!(r.critical.is_some(), "θ_C = {theta}: no critical point");
-        let mut crossings: Vec<String> = r
-            .flutter
-            .iter()
-            .map(|f| {
-                format!(
-                    "b{} {} {:.2} m/s {:.1} Hz",
-                    f.branch + 1,
-                    f.kind,
-                    f.speed,
-                    f.frequency_hz
-                )
-            })
-            .collect();
-        if let Some(d) = &r.divergence {
-            crossings.push(format!("divergence {:.2} m/s", d.speed));
-        }
-        let crossings = if crossings.is_empty() {
-            "-".to_string()
-        } else {
-            crossings.join("; ")
-        };
-        let _ = writeln!(
-            out,
-            "| {theta:.0}° | {} | {crossings} | {paper} |",
-            fmt_critical(&r.critical)
-        );
+        let (row, crit) = sweep_row(&case);
+        critical.push(crit);
+        let _ = writeln!(out, "| {theta:.0}° | {row} | {paper} |");
     }
+    let _ = write!(
+        out,
+        "\n### The converged structural formulation\n\n\
+         The same sweeps with the converged structure (`modes.synthesis = \"residual_flexibility\"`, \
+         `hinge.pad_width = 0.01`, `hinge.kinematics = \"3d\"`; docs/structure.md, within 1.3 % of \
+         a whole-wing shell FE model on the first six modes, docs/validation.md):\n\n\
+         | θ_C | foldwing critical, converged | all crossings | paper (Sec. IV.B, published) |\n|---|---|---|---|\n"
+    );
+    let mut converged = Vec::new();
+    for (theta, paper) in PAPER {
+        let case =
+            converged_case(&pipeline::case_with_value(&duke, "C.fold_angle", theta).unwrap());
+        let (row, crit) = sweep_row(&case);
+        converged.push(crit);
+        let _ = writeln!(out, "| {theta:.0}° | {row} | {paper} |");
+    }
+    let (p0, c0) = (
+        critical[0].as_ref().expect("paper formulation flutters"),
+        converged[0]
+            .as_ref()
+            .expect("converged formulation flutters"),
+    );
+    let _ = write!(
+        out,
+        "\nWhat changed and why: at θ_C = 0° the critical point moves from {:.2} m/s, {:.2} Hz \
+         (paper formulation) to {:.2} m/s, {:.2} Hz (converged). Free-interface synthesis with \
+         10 modes per component, point springs and the vertical-only Eq. (7) make the structure \
+         stiffer than the shell FE model (the tables of docs/validation.md); the converged \
+         structure is softer, its coupled modes sit lower, and the flutter speed falls with them; \
+         with 3-D hinge kinematics θ_C = 0° and 60° (the same 30° kink at B–C) also give nearly \
+         the same flutter, as a rigid fold must. Both stay far below the \
+         paper's measured 18–19.2 m/s: the duke geometry is a reconstruction (spans, sweeps and \
+         material constants are assumed, design.md §1), its converged f1 is about half the \
+         vibration test's 4.75 Hz, and no input is tuned toward the paper (model updating to the \
+         vibration test is a separate, declared procedure).\n",
+        p0.speed, p0.frequency_hz, c0.speed, c0.frequency_hz
+    );
     out.push_str("\n## Parametric trends (Figs. 9, 12, 13, 15)\n\n");
     let mut slopes = Vec::new();
     for (path, label, values, fig, trend, sign) in STUDIES {

@@ -294,7 +294,57 @@ fn generate() -> (String, Vec<Vec<f64>>) {
     }
     let _ = writeln!(w);
     md.push_str(DISCUSSION);
+    md.push_str(&shell_fe_section());
     (md, first_modes)
+}
+
+/// The structural formulations against the whole-wing shell FE model
+/// (tests/validation/shell_fe_duke.rs, tests/data/shell_fe_duke), with
+/// Table 1 beside them.
+fn shell_fe_section() -> String {
+    use crate::shell_fe_duke::{CONFIGS, MODES, duke, frequencies, shell_fe};
+    let mut w = String::new();
+    let _ = write!(
+        w,
+        "\n## Against a whole-wing shell FE model: the converged formulation\n\n\
+         Shell FE: CalculiX 2.20, S8R, the same pad hinge model (0.01 m pads, translations tied \
+         over each pad, K = 0.18 N m/rad on the pad-averaged rotation about the hinge axis), \
+         mesh-converged (tests/data/shell_fe_duke, with its verification). Converged: the duke \
+         case with `modes.synthesis = \"residual_flexibility\"`, `hinge.pad_width = 0.01`, \
+         `hinge.kinematics = \"3d\"` (10 elastic modes per component, the duke meshes; held to \
+         2 % on the first six modes by tests/validation/shell_fe_duke.rs). Paper formulation: \
+         the duke case as embedded (free-interface modes, point springs, Eq. 7). Table 1: the \
+         paper's theory and vibration test (published), for θ_B = 30°.\n\n"
+    );
+    for (tb, tc, key) in CONFIGS {
+        let reference = shell_fe(key);
+        let conv = frequencies(&duke(tb, tc, true));
+        let paper = frequencies(&duke(tb, tc, false));
+        let table1 = TABLE1.iter().find(|r| tb == 30.0 && r.0 == tc);
+        let _ = write!(
+            w,
+            "### θ_B = {tb:.0}°, θ_C = {tc:.0}°\n\n\
+             | mode | shell FE [Hz] | converged [Hz] | vs shell FE | paper formulation [Hz] | vs shell FE | Table 1 theory [Hz] | Table 1 test [Hz] |\n\
+             |---|---|---|---|---|---|---|---|\n"
+        );
+        for i in 0..MODES {
+            let (th, te) = table1.map_or(("-".to_string(), "-".to_string()), |r| {
+                (format!("{:.2}", r.1[i]), format!("{:.2}", r.2[i]))
+            });
+            let _ = writeln!(
+                w,
+                "| {} | {:.3} | {:.3} | {:+.2} % | {:.3} | {:+.1} % | {th} | {te} |",
+                i + 1,
+                reference[i],
+                conv[i],
+                100.0 * (conv[i] / reference[i] - 1.0),
+                paper[i],
+                100.0 * (paper[i] / reference[i] - 1.0)
+            );
+        }
+        w.push('\n');
+    }
+    w
 }
 
 /// Hand-written reading of the generated numbers above (kept in the

@@ -14,6 +14,7 @@ mod nafems_fv12_free_square;
 mod nafems_fv16_cantilever_square;
 mod osu_thin_plate_flutter;
 mod rectangular_wing_lift_slope;
+mod shell_fe_duke;
 mod theodorsen_high_aspect_ratio;
 mod typical_section_flutter;
 mod wagner_indicial_lift;

@@ -153,7 +153,7 @@ pub struct CouplingParams {
     /// cannot match exactly and locks the system (with 20 points per hinge
     /// only 2 system modes survive). A cut at 1e-3 enforces the constraints
     /// in the subspace the kept modes resolve (a truncated-SVD elimination),
-    /// which converges as points are added (tests/tests/coupling_attachment_density.rs).
+    /// which converges as points are added (tests/consistency/coupling_attachment_density.rs).
     /// The duke case's 5 + 3 points have all singular values above 1e-2, so
     /// there Eq. (7) is enforced exactly either way.
     pub rank_tolerance: f64,

@@ -1,5 +1,5 @@
 //! Unit tests of the coupling stage: identities of the synthesis (the
-//! end-to-end consistency and validation tests live in tests/tests/).
+//! end-to-end consistency and validation tests live in tests/consistency/ and tests/validation/).
 
 use super::*;
 use crate::case::Case;

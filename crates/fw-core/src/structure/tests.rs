@@ -1,5 +1,5 @@
 //! Unit tests of the structure stage (validation against published cases
-//! lives in tests/tests/).
+//! lives in tests/validation/ and tests/consistency/).
 //!
 //! Element identities (symmetry, rank, rigid-body null space, the
 //! constant-curvature patch test, exact mass of linear fields), plate-level
