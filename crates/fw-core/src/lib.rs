@@ -18,6 +18,15 @@
 //! 6. `aeroelastic` — the discrete-time state space (Eqs. 19–20), the
 //!    eigen-sweep over airspeed, flutter and divergence, parametric studies.
 //! 7. `report` — the result types behind the JSON, CSV and Python shapes.
+//!
+//! # Parallelism
+//! fw-core's parallelism is rayon's, over what is independent: components,
+//! speeds of the dense sweep, values of a study, branch roots, influence
+//! columns (the caller's rayon pool; `fw --threads` sizes it). faer is
+//! built without its rayon feature, so its kernels run sequentially (faer's
+//! default `Par::Seq`); no fw-core function sets any process-global state,
+//! and a host process (Python) finds faer's settings as it left them.
+//! Results do not depend on the thread count (tests/consistency/sweep_threads.rs).
 #![allow(non_snake_case)]
 
 pub mod aero;

@@ -40,14 +40,53 @@ pub struct WakeStrip {
 
 /// Where the wing and the wake's delay line sit in the state: the wing
 /// elements are `0 .. n_wing`, the wakes follow, strip by strip.
+///
+/// Built only by [`AeroOperator::new`] from a [`Lattice`], together with
+/// the rows of \[A\], \[B\] it describes (Eq. 12's shedding, convection and
+/// last-element rows), so its users — the transfer function — rely on it
+/// without re-reading those rows.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WakeLayout {
     /// Wing elements M (the rows of the influence equations).
-    pub n_wing: usize,
+    pub(crate) n_wing: usize,
     /// Every strip's wake.
-    pub strips: Vec<WakeStrip>,
+    pub(crate) strips: Vec<WakeStrip>,
     /// α of the last wake element (Hall's truncated wake) [-].
-    pub relaxation: f64,
+    pub(crate) relaxation: f64,
+}
+
+impl WakeLayout {
+    /// The layout of `lattice`'s state.
+    pub(crate) fn of(lattice: &Lattice) -> WakeLayout {
+        WakeLayout {
+            n_wing: lattice.n_wing(),
+            strips: lattice
+                .strips
+                .iter()
+                .map(|st| WakeStrip {
+                    wing: st.wing(),
+                    first_wake: st.first_wake,
+                    n_wake: st.n_wake,
+                })
+                .collect(),
+            relaxation: lattice.wake_relaxation,
+        }
+    }
+
+    /// Wing elements M.
+    pub fn n_wing(&self) -> usize {
+        self.n_wing
+    }
+
+    /// Every strip's wing elements and wake.
+    pub fn strips(&self) -> &[WakeStrip] {
+        &self.strips
+    }
+
+    /// α of the last wake element [-].
+    pub fn relaxation(&self) -> f64 {
+        self.relaxation
+    }
 }
 
 /// What the aeroelastic stage needs from the lattice, in the system modal
@@ -70,7 +109,10 @@ pub struct AeroOperator {
     /// F₋ of Eq. (18), R × n.
     pub F_prev: Mat<f64>,
     /// The wake's delay-line layout behind \[A\] and \[B\], if the
-    /// operator comes from a lattice (the transfer function needs it).
+    /// operator comes from a lattice ([`AeroOperator::new`]; the transfer
+    /// function needs it). Changing \[A\] or \[B\] of such an operator
+    /// changes the system the dense path solves but not the layout the
+    /// transfer function assumes.
     pub wake: Option<WakeLayout>,
 }
 
@@ -79,15 +121,6 @@ impl AeroOperator {
     /// sampled modes: `F₊ = W P2`, `F₋ = W P1` (Eq. 18), with the delay-line
     /// layout of `lattice`'s wakes.
     pub fn new(d: &DiscreteSystem, lattice: &Lattice) -> AeroOperator {
-        let strips = lattice
-            .strips
-            .iter()
-            .map(|st| WakeStrip {
-                wing: st.wing(),
-                first_wake: st.first_wake,
-                n_wake: st.n_wake,
-            })
-            .collect();
         AeroOperator {
             panel_length: d.dx,
             A: d.a.clone(),
@@ -96,11 +129,7 @@ impl AeroOperator {
             E_slope: d.e_slope.clone(),
             F_next: &d.w_vortex * &d.p2,
             F_prev: &d.w_vortex * &d.p1,
-            wake: Some(WakeLayout {
-                n_wing: lattice.n_wing(),
-                strips,
-                relaxation: lattice.wake_relaxation,
-            }),
+            wake: Some(WakeLayout::of(lattice)),
         }
     }
 }

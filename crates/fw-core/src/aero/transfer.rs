@@ -86,13 +86,12 @@ fn stack_columns(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>) -> Vec<f64> {
     out
 }
 
-/// Whether the wake rows of A and B and the wake entries of E and F± are
-/// exactly those of the layout (see the module doc); the reason if not.
+/// Whether the layout tiles the operator's state (each strip's wing in the
+/// wing, its wake contiguous after the wing, strip by strip); the reason if
+/// not. The rows themselves are the lattice's own ([`WakeLayout`]).
 fn check_layout(map: &LatticeMap, w: &WakeLayout) -> std::result::Result<(), String> {
-    let op = &map.operator;
-    let n = op.A.nrows();
+    let n = map.operator.A.nrows();
     let m = w.n_wing;
-    // The wakes tile m..n strip by strip; each strip's wing lies in 0..m.
     let mut next = m;
     for (s, st) in w.strips.iter().enumerate() {
         if st.n_wake == 0 || st.first_wake != next || st.wing.end > m || st.wing.is_empty() {
@@ -100,54 +99,15 @@ fn check_layout(map: &LatticeMap, w: &WakeLayout) -> std::result::Result<(), Str
         }
         next += st.n_wake;
     }
-    if next != n || op.B.nrows() != n || op.B.ncols() != n {
+    if next != n {
         return Err(format!("{next} wing + wake entries for {n} states"));
-    }
-    for i in 0..m {
-        if (0..n).any(|j| op.B[(i, j)] != 0.0) {
-            return Err(format!("row {i} of B is a wing row but not zero"));
-        }
-    }
-    for st in &w.strips {
-        for k in 0..st.n_wake {
-            let e = st.first_wake + k;
-            let last = k + 1 == st.n_wake;
-            for j in 0..n {
-                let in_wing = st.wing.contains(&j);
-                let a = if j == e || (k == 0 && in_wing) {
-                    1.0
-                } else {
-                    0.0
-                };
-                let mut b = 0.0;
-                if k == 0 && in_wing {
-                    b = -1.0;
-                }
-                if k > 0 && j + 1 == e {
-                    b = -1.0;
-                }
-                if last && j == e {
-                    b -= w.relaxation;
-                }
-                if op.A[(e, j)] != a || op.B[(e, j)] != b {
-                    return Err(format!("wake row {e} differs from the delay line"));
-                }
-            }
-            let r = op.E_velocity.ncols();
-            if (0..r).any(|c| op.E_velocity[(e, c)] != 0.0 || op.E_slope[(e, c)] != 0.0) {
-                return Err(format!("wake row {e} of E is not zero"));
-            }
-            if (0..r).any(|c| op.F_next[(c, e)] != 0.0 || op.F_prev[(c, e)] != 0.0) {
-                return Err(format!("wake column {e} of F± is not zero"));
-            }
-        }
     }
     Ok(())
 }
 
 impl LatticeTransfer {
     /// Eliminate the wake of the lattice in `map` (needs its delay-line
-    /// layout): one LU of the wing block K_ww (M × M) and the products of
+    /// layout, [`WakeLayout`]): one LU of the wing block K_ww (M × M) and the products of
     /// the module doc.
     ///
     /// Errors: [`Error::Input`] if the operator carries no layout or its
@@ -455,13 +415,15 @@ pub(crate) mod tests {
         }
     }
 
-    /// An operator whose wake rows are not the delay line is refused.
+    /// A layout that does not tile the state, or none, is refused.
     #[test]
     fn wrong_layout_is_an_input_error() {
         let mut op = delay_line_operator();
-        op.B[(6, 5)] = -0.5;
+        if let Some(w) = op.wake.as_mut() {
+            w.strips[1].n_wake += 1;
+        }
         let err = LatticeTransfer::new(&LatticeMap::new(&op).unwrap()).unwrap_err();
-        assert!(err.to_string().contains("wake row 6"), "{err}");
+        assert!(err.to_string().contains("states"), "{err}");
         op.wake = None;
         assert!(LatticeTransfer::new(&LatticeMap::new(&op).unwrap()).is_err());
     }
