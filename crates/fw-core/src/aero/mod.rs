@@ -139,6 +139,8 @@ pub use steady::{SteadySolution, StripLoad};
 pub use transfer::LatticeTransfer;
 pub use unsteady::{DiscreteSystem, ModalSamples, TimeMarcher};
 
+pub use crate::report::AeroReport;
+
 /// Reference quantities of the coefficients.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct AeroReference {
@@ -164,26 +166,6 @@ pub struct AeroModel {
     pub reference_chord: f64,
     /// LU of the wing block of K (steady solves).
     k_wing_lu: PartialPivLu<f64>,
-}
-
-/// The `fw aero` result (design.md JSON keys `cl_alpha`, `cl`, `strips`,
-/// `gaf`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct AeroReport {
-    /// Angle of attack of the steady solution [rad].
-    pub alpha: f64,
-    /// CLα [1/rad] on S_ref.
-    pub cl_alpha: f64,
-    /// CL at `alpha` [-].
-    pub cl: f64,
-    /// S_ref [m^2].
-    pub reference_area: f64,
-    /// c_ref [m].
-    pub reference_chord: f64,
-    /// Spanwise load per strip at `alpha`.
-    pub strips: Vec<StripLoad>,
-    /// GAF matrices Q/(q∞ ν) of the given modes, one per reduced frequency.
-    pub gaf: Vec<GafMatrix>,
 }
 
 impl AeroModel {

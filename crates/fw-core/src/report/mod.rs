@@ -2,7 +2,7 @@
 //! Python objects (design.md §3), gathered in one place. Plain serde data,
 //! no physics.
 //!
-//! - this module: `fw modes` and the modes study;
+//! - this module: `fw modes`, the modes study and `fw aero`;
 //! - [`sweep`]: sweeps and flutter studies.
 
 use serde::Serialize;
@@ -11,6 +11,8 @@ use crate::coupling::{HingeKinematics, Synthesis};
 use crate::structure::{ModeKind, Support};
 
 pub mod sweep;
+
+use crate::aero::{GafMatrix, StripLoad};
 
 pub use sweep::{
     Branch, Critical, CrossingKind, Divergence, FlutterPoint, FlutterStudy, InstabilityKind,
@@ -132,6 +134,26 @@ pub struct ModesStudyReport {
     pub recomputed_components: Vec<Vec<String>>,
     /// The structural formulation (of the base case).
     pub structure: StructureReport,
+}
+
+/// The `fw aero` result (design.md JSON keys `cl_alpha`, `cl`, `strips`,
+/// `gaf`).
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+pub struct AeroReport {
+    /// Angle of attack of the steady solution [rad].
+    pub alpha: f64,
+    /// CLα [1/rad] on S_ref.
+    pub cl_alpha: f64,
+    /// CL at `alpha` [-].
+    pub cl: f64,
+    /// S_ref [m^2].
+    pub reference_area: f64,
+    /// c_ref [m].
+    pub reference_chord: f64,
+    /// Spanwise load per strip at `alpha`.
+    pub strips: Vec<StripLoad>,
+    /// GAF matrices Q/(q∞ ν) of the given modes, one per reduced frequency.
+    pub gaf: Vec<GafMatrix>,
 }
 
 /// Render a table of frequencies, one column per group, for the terminal.
