@@ -96,6 +96,28 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
+/// Relative residual `|K v − λ M v| / max(|K v|, |λ| |M v|)` of an
+/// approximate eigenpair (λ, v) of the pencil (K, M); `Kx`, `Mx` are
+/// workspace of the pencil's size.
+pub(crate) fn relative_residual(
+    K: SparseColMatRef<'_, usize, f64>,
+    M: SparseColMatRef<'_, usize, f64>,
+    lam: f64,
+    v: &[f64],
+    Kx: &mut [f64],
+    Mx: &mut [f64],
+) -> f64 {
+    spmv(K, v, Kx);
+    spmv(M, v, Mx);
+    let r: f64 = Kx
+        .iter()
+        .zip(Mx.iter())
+        .map(|(a, b)| (a - lam * b).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    r / norm(Kx).max(lam.abs() * norm(Mx)).max(f64::MIN_POSITIVE)
+}
+
 fn norm(a: &[f64]) -> f64 {
     dot(a, a).sqrt()
 }
@@ -336,16 +358,7 @@ pub fn lowest_eigenpairs(
         for &k in order.iter().take(n_ritz) {
             let lam = sigma + 1.0 / S[k];
             let y = ritz(k, &Q);
-            spmv(K, &y, &mut Kx);
-            spmv(M, &y, &mut Mx);
-            let r: f64 = Kx
-                .iter()
-                .zip(&Mx)
-                .map(|(a, b)| (a - lam * b).powi(2))
-                .sum::<f64>()
-                .sqrt();
-            let scale = norm(&Kx).max(lam.abs() * norm(&Mx)).max(f64::MIN_POSITIVE);
-            let rel = r / scale;
+            let rel = relative_residual(K, M, lam, &y, &mut Kx, &mut Mx);
             if rel.is_nan() || rel > params.tolerance {
                 all_converged = false;
             }

@@ -18,7 +18,7 @@ use super::assembly::{DofMap, assemble};
 use super::attachment::{
     Field, LinearFunctional, ModeKind, inplane_rigid_modes, residual_attachment_modes,
 };
-use super::eigen::{LanczosParams, lowest_eigenpairs, spmv};
+use super::eigen::{LanczosParams, lowest_eigenpairs, relative_residual, spmv};
 use super::element::{NDOF, acm_shape};
 use super::mesh::PlateMesh;
 use super::{PlateSpec, Support};
@@ -369,20 +369,12 @@ pub fn component_basis(
         let mut Kx = vec![0.0; sys.dofs.n_equations];
         let mut Mx = vec![0.0; sys.dofs.n_equations];
         for (lam, v) in att {
-            spmv(sys.K.as_ref(), &v, &mut Kx);
-            spmv(sys.M.as_ref(), &v, &mut Mx);
-            let r: f64 = Kx
-                .iter()
-                .zip(&Mx)
-                .map(|(a, b)| (a - lam * b).powi(2))
-                .sum::<f64>()
-                .sqrt();
-            let scale = Kx.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let r = relative_residual(sys.K.as_ref(), sys.M.as_ref(), lam, &v, &mut Kx, &mut Mx);
             omega.push(lam.sqrt());
             rigid.push(false);
             kind.push(ModeKind::Attachment);
             shapes.push(signed_full(&sys.dofs, &v));
-            residuals.push(r / scale.max(f64::MIN_POSITIVE));
+            residuals.push(r);
             inplane.push([0.0; 3]);
         }
     }
