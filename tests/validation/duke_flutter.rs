@@ -24,7 +24,7 @@ use std::fmt::Write;
 use fw_core::aeroelastic::{Scheme, Solver};
 use fw_core::case::Case;
 use fw_core::pipeline;
-use fw_core::report::{Critical, FlutterStudy};
+use fw_core::report::{Critical, FlutterStudy, InstabilityKind};
 
 /// Sec. IV.B of the paper, published: (θ_C [deg], flutter range).
 const PAPER: [(f64, &str); 3] = [
@@ -83,6 +83,9 @@ const STUDIES: [Study; 4] = [
 fn fmt_critical(c: &Option<Critical>) -> String {
     match c {
         None => "stable".into(),
+        Some(c) if c.kind == InstabilityKind::UnstableBelowRange => {
+            format!("unstable at the first speed, {:.2} m/s", c.speed)
+        }
         Some(c) => format!("{:.2} m/s, {:.2} Hz ({})", c.speed, c.frequency_hz, c.kind),
     }
 }
@@ -133,12 +136,17 @@ fn sweep_row(case: &Case) -> (String, Option<Critical>) {
     )
 }
 
-/// Least-squares slope of the finite critical speeds against the values.
+/// Least-squares slope of the critical speeds against the values (those
+/// unstable below the sweep range have no critical speed and are left out).
 fn slope(values: &[f64], study: &FlutterStudy) -> f64 {
     let pts: Vec<(f64, f64)> = values
         .iter()
         .zip(&study.critical)
-        .filter_map(|(&v, c)| c.as_ref().map(|c| (v, c.speed)))
+        .filter_map(|(&v, c)| {
+            c.as_ref()
+                .filter(|c| c.kind != InstabilityKind::UnstableBelowRange)
+                .map(|c| (v, c.speed))
+        })
         .collect();
     let n = pts.len() as f64;
     let (mx, my) = (
@@ -227,6 +235,10 @@ fn generate() -> (String, Vec<f64>) {
         );
         for (i, v) in values.iter().enumerate() {
             let (u, f) = match &s.critical[i] {
+                Some(c) if c.kind == InstabilityKind::UnstableBelowRange => (
+                    format!("≤ {:.2} (unstable at the first speed)", c.speed),
+                    "-".into(),
+                ),
                 Some(c) => (format!("{:.2}", c.speed), format!("{:.2}", c.frequency_hz)),
                 None => ("-".into(), "-".into()),
             };

@@ -3,7 +3,7 @@
 
 use clap::Args;
 use fw_core::case::{Case, parse_grid};
-use fw_core::report::{FlutterStudy, ModesStudyReport};
+use fw_core::report::{FlutterStudy, InstabilityKind, ModesStudyReport};
 use fw_core::{Error, pipeline};
 
 use crate::common::{CaseArgs, SolveArgs, print_json};
@@ -97,6 +97,9 @@ fn flutter_table(case: &Case, path: &str, rep: &FlutterStudy) -> String {
     );
     for (k, v) in rep.values.iter().enumerate() {
         let (u, f, kind) = match &rep.critical[k] {
+            Some(c) if c.kind == InstabilityKind::UnstableBelowRange => {
+                (format!("≤ {:.2}", c.speed), "-".into(), "below range")
+            }
             Some(c) => (
                 format!("{:.2}", c.speed),
                 format!("{:.2}", c.frequency_hz),
@@ -104,9 +107,13 @@ fn flutter_table(case: &Case, path: &str, rep: &FlutterStudy) -> String {
             ),
             None => ("-".into(), "-".into(), "stable"),
         };
-        let d = rep.divergence[k]
-            .as_ref()
-            .map_or("-".to_string(), |d| format!("{:.2}", d.speed));
+        let d = rep.divergence[k].as_ref().map_or("-".to_string(), |d| {
+            if d.below_range {
+                format!("≤ {:.2}", d.speed)
+            } else {
+                format!("{:.2}", d.speed)
+            }
+        });
         let _ = writeln!(out, "{v:>12.4}  {u:>10}  {f:>10}  {kind:>10}  {d:>12}");
     }
     out

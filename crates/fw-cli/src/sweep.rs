@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use fw_core::case::parse_grid;
-use fw_core::report::SweepResult;
+use fw_core::report::{InstabilityKind, SweepResult};
 use fw_core::{Error, pipeline};
 
 use crate::common::{CaseArgs, SolveArgs, print_json, progress_bar};
@@ -91,12 +91,33 @@ fn table(r: &SweepResult) -> String {
         );
     }
     match &r.divergence {
+        Some(d) if d.below_range => {
+            let _ = writeln!(
+                out,
+                "divergence: already divergent at the first speed, U ≤ {:.2} m/s",
+                d.speed
+            );
+        }
         Some(d) => {
             let _ = writeln!(out, "divergence: U = {:.2} m/s", d.speed);
         }
         None => out.push_str("divergence: none in the speed range\n"),
     }
     match &r.critical {
+        Some(c) if c.kind == InstabilityKind::UnstableBelowRange => {
+            let which: Vec<String> = c.branches.iter().map(|b| (b + 1).to_string()).collect();
+            let what = if which.is_empty() {
+                "divergent".to_string()
+            } else {
+                format!("branch {} unstable", which.join(", "))
+            };
+            let _ = writeln!(
+                out,
+                "critical: unstable below the sweep range ({what} at its first speed, \
+                 U = {:.2} m/s): lower the first speed to find the instability",
+                c.speed
+            );
+        }
         Some(c) => {
             let _ = writeln!(
                 out,

@@ -7,7 +7,11 @@
 //! (− → +) and offsets (+ → −), hump modes included. Divergence: the lowest
 //! speed with a real root `z > 1` (zero frequency, positive damping),
 //! refined by bisection. The critical point is the lowest onset or
-//! divergence.
+//! divergence — unless the system is already unstable at the first speed
+//! (a tracked branch with Re λ > 0 there, or divergent there): then the
+//! critical point is [`InstabilityKind::UnstableBelowRange`] at the first
+//! speed with those branches, and no later crossing is presented as
+//! critical (a sweep cannot see what lies below its grid).
 
 use faer::c64;
 
@@ -129,6 +133,7 @@ pub(super) fn divergence_point(
         return Ok(Some(Divergence {
             speed: speeds[0],
             error_estimate: 0.0,
+            below_range: true,
         }));
     }
     let (mut a, mut b) = (speeds[k - 1], speeds[k]);
@@ -143,6 +148,7 @@ pub(super) fn divergence_point(
     Ok(Some(Divergence {
         speed: 0.5 * (a + b),
         error_estimate: 0.0,
+        below_range: false,
     }))
 }
 
@@ -164,6 +170,45 @@ pub(super) fn check_speeds(speeds: &[f64]) -> Result<()> {
         ));
     }
     Ok(())
+}
+
+/// The lowest instability: unstable below the range if a tracked branch is
+/// unstable at the first speed or the system is divergent there, else the
+/// lowest onset or divergence.
+fn critical_point(
+    speeds: &[f64],
+    history: &[Vec<c64>],
+    flutter: &[FlutterPoint],
+    divergence: Option<&Divergence>,
+) -> Option<Critical> {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let first = history.first().map(Vec::as_slice).unwrap_or_default();
+    let unstable: Vec<usize> = (0..first.len()).filter(|&b| first[b].re > 0.0).collect();
+    if !unstable.is_empty() || divergence.is_some_and(|d| d.below_range) {
+        return Some(Critical {
+            speed: speeds[0],
+            frequency_hz: unstable.first().map_or(0.0, |&b| first[b].im / two_pi),
+            kind: InstabilityKind::UnstableBelowRange,
+            branches: unstable,
+        });
+    }
+    let onset = flutter.iter().find(|f| f.kind == CrossingKind::Onset);
+    let flutter_critical = onset.map(|f| Critical {
+        speed: f.speed,
+        frequency_hz: f.frequency_hz,
+        kind: InstabilityKind::Flutter,
+        branches: Vec::new(),
+    });
+    let divergence_critical = divergence.map(|d| Critical {
+        speed: d.speed,
+        frequency_hz: 0.0,
+        kind: InstabilityKind::Divergence,
+        branches: Vec::new(),
+    });
+    match (flutter_critical, divergence_critical) {
+        (Some(f), Some(d)) => Some(if d.speed < f.speed { d } else { f }),
+        (f, d) => f.or(d),
+    }
 }
 
 /// Assemble a sweep result: branches from the per-speed history of the
@@ -188,25 +233,7 @@ pub(super) fn finish(
         })
         .collect();
     flutter.sort_by(|a, b| a.speed.total_cmp(&b.speed));
-    let first_onset = flutter.iter().find(|f| f.kind == CrossingKind::Onset);
-    let critical = match (first_onset, &divergence) {
-        (Some(f), Some(d)) if d.speed < f.speed => Some(Critical {
-            speed: d.speed,
-            frequency_hz: 0.0,
-            kind: InstabilityKind::Divergence,
-        }),
-        (Some(f), _) => Some(Critical {
-            speed: f.speed,
-            frequency_hz: f.frequency_hz,
-            kind: InstabilityKind::Flutter,
-        }),
-        (None, Some(d)) => Some(Critical {
-            speed: d.speed,
-            frequency_hz: 0.0,
-            kind: InstabilityKind::Divergence,
-        }),
-        (None, None) => None,
-    };
+    let critical = critical_point(speeds, history, &flutter, divergence.as_ref());
     if branches.iter().any(|b| {
         b.damping
             .iter()
@@ -228,4 +255,52 @@ pub(super) fn finish(
         aero_order: 0,
         structure: None,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn onset(speed: f64) -> FlutterPoint {
+        FlutterPoint {
+            speed,
+            frequency_hz: 3.0,
+            branch: 0,
+            kind: CrossingKind::Onset,
+            error_estimate: 0.0,
+        }
+    }
+
+    /// A branch unstable at the first speed makes the critical point
+    /// "unstable below the range" even with a later onset; without one the
+    /// lowest onset or divergence is critical.
+    #[test]
+    fn critical_point_sees_the_first_speed() {
+        let speeds = [5.0, 6.0];
+        let stable = vec![vec![c64::new(-1.0, 10.0), c64::new(-2.0, 30.0)]; 2];
+        let mut unstable = stable.clone();
+        unstable[0][1] = c64::new(0.5, 30.0);
+        let later = [onset(5.5)];
+        let c = critical_point(&speeds, &unstable, &later, None).unwrap();
+        assert_eq!(c.kind, InstabilityKind::UnstableBelowRange);
+        assert_eq!((c.speed, c.branches.clone()), (5.0, vec![1]));
+        let c = critical_point(&speeds, &stable, &later, None).unwrap();
+        assert_eq!((c.kind, c.speed), (InstabilityKind::Flutter, 5.5));
+        let d = Divergence {
+            speed: 5.2,
+            error_estimate: 0.0,
+            below_range: false,
+        };
+        let c = critical_point(&speeds, &stable, &later, Some(&d)).unwrap();
+        assert_eq!((c.kind, c.speed), (InstabilityKind::Divergence, 5.2));
+        let d0 = Divergence {
+            speed: 5.0,
+            below_range: true,
+            ..d
+        };
+        let c = critical_point(&speeds, &stable, &[], Some(&d0)).unwrap();
+        assert_eq!(c.kind, InstabilityKind::UnstableBelowRange);
+        assert!(c.branches.is_empty());
+        assert!(critical_point(&speeds, &stable, &[], None).is_none());
+    }
 }

@@ -22,17 +22,21 @@ crate::keyword::keyword_enum!(CrossingKind, "kind", { Onset => "onset", Offset =
 
 /// The kind of the lowest instability.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "snake_case")]
 pub enum InstabilityKind {
     /// A complex pair crossing into the right half plane.
     Flutter,
     /// A real root crossing into the right half plane (static divergence).
     Divergence,
+    /// Already unstable at the first speed of the sweep: the instability
+    /// lies at or below it, and no crossing above it is the critical one.
+    UnstableBelowRange,
 }
 
 crate::keyword::keyword_enum!(InstabilityKind, "kind", {
     Flutter => "flutter",
     Divergence => "divergence",
+    UnstableBelowRange => "unstable_below_range",
 });
 
 /// One tracked branch on the sweep grid.
@@ -66,11 +70,17 @@ pub struct FlutterPoint {
 /// A divergence (real root crossing into instability).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Divergence {
-    /// Refined speed [m/s] (bisection to the speed tolerance).
+    /// Refined speed [m/s] (bisection to the speed tolerance), or the first
+    /// speed of the sweep when already divergent there (`below_range`).
     pub speed: f64,
     /// Estimated distance [m/s] of `speed` from the divergence speed: 0
-    /// once bisected (the bracket is below the speed tolerance).
+    /// once bisected (the bracket is below the speed tolerance); unknown
+    /// (and not reported) when `below_range`.
     pub error_estimate: f64,
+    /// Divergent already at the first speed: the divergence speed is at or
+    /// below `speed`, not at it.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub below_range: bool,
 }
 
 /// The lowest instability.
@@ -80,8 +90,12 @@ pub struct Critical {
     pub speed: f64,
     /// Frequency [Hz] (0 for divergence).
     pub frequency_hz: f64,
-    /// Flutter or divergence.
+    /// Flutter, divergence, or unstable below the sweep range.
     pub kind: InstabilityKind,
+    /// The branches (0-based) unstable at the first speed
+    /// (`UnstableBelowRange` only).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub branches: Vec<usize>,
 }
 
 /// Result of a sweep (the JSON of `fw sweep`, design.md §3).
