@@ -66,6 +66,10 @@
 //!
 //! A hinge without stiffness is a mechanism: a system mode at zero
 //! frequency, reported as such ([`SystemModes::mechanism`]), not an error.
+//! A near-rigid hinge (K_j up to 1e15 N m/rad and beyond) converges to the
+//! rigid-hinge limit: the spring-on-a-truncated-basis modes it creates
+//! (Ω² ≈ K_j |g_j|²) are split off and the rest of Eq. (9) is re-solved on
+//! its own scale ([`split_eigen`]).
 //! The rigid-body modes of a chain whose first component is free are
 //! reported the same way.
 //!
@@ -323,12 +327,11 @@ pub fn synthesize(
     let offsets = block_offsets(components);
     let n = offsets[components.len()];
     // Eqs. (4)-(5): unit modal mass, diagonal modal stiffness ω².
-    let mut K = Mat::<f64>::zeros(n, n);
-    for (k, c) in components.iter().enumerate() {
-        for (i, w) in c.omega.iter().enumerate() {
-            K[(offsets[k] + i, offsets[k] + i)] = w * w;
-        }
-    }
+    let modal_stiffness: Vec<f64> = components
+        .iter()
+        .flat_map(|c| c.omega.iter().map(|w| w * w))
+        .collect();
+    let mut springs: Vec<Spring> = Vec::new();
     let pads = interface_pads(geometry, components, params);
     let mut rows: Vec<Vec<f64>> = Vec::new();
     for (h, hp) in geometry.hinges.iter().zip(&pads) {
@@ -353,19 +356,18 @@ pub fn synthesize(
             // outboard − inboard (Eq. 5).
             let gi = at_i(&fi.rotation)?;
             let go = at_o(&fo.rotation)?;
-            let kj = h.stiffness;
-            if kj != 0.0 {
-                let mut idx = Vec::with_capacity(gi.len() + go.len());
+            if h.stiffness != 0.0 {
+                let mut index = Vec::with_capacity(gi.len() + go.len());
                 let mut g = Vec::with_capacity(gi.len() + go.len());
-                idx.extend((0..gi.len()).map(|i| oi + i));
+                index.extend((0..gi.len()).map(|i| oi + i));
                 g.extend(gi.iter().map(|v| -v));
-                idx.extend((0..go.len()).map(|i| oo + i));
+                index.extend((0..go.len()).map(|i| oo + i));
                 g.extend(go.iter().copied());
-                for (a, &ia) in idx.iter().enumerate() {
-                    for (b, &ib) in idx.iter().enumerate() {
-                        K[(ia, ib)] += kj * (g[a] * g[b]);
-                    }
-                }
+                springs.push(Spring {
+                    stiffness: h.stiffness,
+                    index,
+                    g,
+                });
             }
             // A constraint row `inboard · q_in − outboard · q_out = 0`.
             let mut push = |a: &[f64], b: &[f64]| {
@@ -412,41 +414,30 @@ pub fn synthesize(
             }
         }
     }
+    let K = stiffness_matrix(&modal_stiffness, &springs);
     let C = Mat::<f64>::from_fn(rows.len(), n, |i, j| rows[i][j]);
     let (Z, rank) = null_space(&C, params.rank_tolerance)?;
-    let Kr = symmetrize(&(Z.transpose() * &K * &Z));
-    let m = Kr.nrows();
-    if m == 0 {
+    if Z.ncols() == 0 {
         return Err(Error::Singular {
             what: "the hinge constraints (Eq. 7) leave no degree of freedom".into(),
         });
     }
-    let evd = Kr
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|e| Error::Numerical {
-            what: format!("system eigenproblem (Eq. 9): {e:?}"),
-        })?;
-    let s = evd.S().column_vector();
-    let U = evd.U();
-    let mut order: Vec<usize> = (0..m).collect();
-    order.sort_by(|&a, &b| s[a].total_cmp(&s[b]));
-    let lam_max = (0..m).map(|i| s[i].abs()).fold(0.0f64, f64::max);
+    // λ_ref: the largest component eigenvalue ω², the scale of K_qq without
+    // springs (Zᵀ diag(ω²) Z ≤ λ_ref since Z is orthonormal).
+    let lambda_ref = modal_stiffness.iter().fold(0.0f64, |a, &x| a.max(x));
+    let pairs = split_eigen(&Z, &K, &modal_stiffness, &springs, lambda_ref, params)?;
+    let m = pairs.len();
     let mut omega = Vec::with_capacity(m);
     let mut mechanism = Vec::with_capacity(m);
     let mut Pi = Mat::<f64>::zeros(n, m);
-    let ZU = &Z * U;
-    for (col, &j) in order.iter().enumerate() {
-        let lam = s[j];
-        if !lam.is_finite() {
-            return Err(Error::Numerical {
-                what: "non-finite system eigenvalue (Eq. 9)".into(),
-            });
-        }
-        // Round-off can push a mechanism's Ω² slightly negative.
-        let mech = lam <= params.mechanism_tolerance * lam_max;
-        omega.push(if mech { 0.0 } else { lam.sqrt() });
-        mechanism.push(mech);
-        let mut v: Vec<f64> = (0..n).map(|i| ZU[(i, j)]).collect();
+    for (col, pair) in pairs.into_iter().enumerate() {
+        omega.push(if pair.mechanism {
+            0.0
+        } else {
+            pair.lambda.sqrt()
+        });
+        mechanism.push(pair.mechanism);
+        let mut v = pair.vector;
         // Deterministic sign: the largest |entry| (first within 1e-9) positive.
         let vmax = v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
         if let Some(x) = v.iter().find(|x| x.abs() >= (1.0 - 1e-9) * vmax)
@@ -467,6 +458,171 @@ pub fn synthesize(
         mechanism,
         Pi,
     })
+}
+
+/// One torsional spring of Eq. (5): `K_j g_j g_jᵀ` with `g_j · q` the
+/// relative hinge rotation at attachment point j [rad], `g_j` given on the
+/// coordinates `index` (the two components of the hinge).
+struct Spring {
+    /// K_j [N m/rad].
+    stiffness: f64,
+    /// Positions in q of the entries of `g`.
+    index: Vec<usize>,
+    /// The non-zero entries of g_j [1/√kg].
+    g: Vec<f64>,
+}
+
+impl Spring {
+    /// `g_jᵀ X` for the columns of X (N_ABC × m) [rad per unit coordinate].
+    fn rotations(&self, X: &Mat<f64>) -> Vec<f64> {
+        (0..X.ncols())
+            .map(|c| {
+                self.index
+                    .iter()
+                    .zip(&self.g)
+                    .map(|(&i, g)| g * X[(i, c)])
+                    .sum()
+            })
+            .collect()
+    }
+}
+
+/// K_qq of Eq. (5): `diag(ω²) + Σ_j K_j g_j g_jᵀ` [1/s²].
+fn stiffness_matrix(modal_stiffness: &[f64], springs: &[Spring]) -> Mat<f64> {
+    let n = modal_stiffness.len();
+    let mut K = Mat::<f64>::from_fn(n, n, |i, j| if i == j { modal_stiffness[i] } else { 0.0 });
+    for s in springs {
+        for (a, &ia) in s.index.iter().enumerate() {
+            for (b, &ib) in s.index.iter().enumerate() {
+                K[(ia, ib)] += s.stiffness * (s.g[a] * s.g[b]);
+            }
+        }
+    }
+    K
+}
+
+/// `Xᵀ K_qq X` formed term by term, `Xᵀ diag(ω²) X + Σ_j K_j (g_jᵀX)ᵀ(g_jᵀX)`,
+/// so that a stiff spring contributes its (small) energy on X without the
+/// cancellation of forming K_qq first.
+fn projected_stiffness(X: &Mat<f64>, modal_stiffness: &[f64], springs: &[Spring]) -> Mat<f64> {
+    let m = X.ncols();
+    let mut H = Mat::<f64>::from_fn(m, m, |a, b| {
+        (0..X.nrows())
+            .map(|i| X[(i, a)] * modal_stiffness[i] * X[(i, b)])
+            .sum()
+    });
+    for s in springs {
+        let r = s.rotations(X);
+        for a in 0..m {
+            for b in 0..m {
+                H[(a, b)] += s.stiffness * r[a] * r[b];
+            }
+        }
+    }
+    symmetrize(&H)
+}
+
+/// An eigenpair of Eq. (9) in q: Ω² [1/s²], Π column, zero-frequency flag.
+struct EigenPair {
+    lambda: f64,
+    vector: Vec<f64>,
+    mechanism: bool,
+}
+
+/// Eigenvalues above `STIFF_SPLIT · λ_ref` (λ_ref the largest component ω²)
+/// can only come from hinge springs: frequencies 100× the highest kept
+/// component frequency, the spring-on-a-truncated-basis modes of a
+/// near-rigid hinge.
+const STIFF_SPLIT: f64 = 1e4;
+
+/// Eq. (9) on the null space Z, `(Zᵀ K_qq Z) v = Ω² v`, ascending, accurate
+/// in relative terms for every hinge stiffness from 0 to rigid.
+///
+/// A dense symmetric eigen-solve is accurate to ≈ ε λ_max in absolute
+/// terms. A near-rigid hinge (K_j → ∞) puts λ_max at K_j |g_j|², so the low
+/// modes would lose all their digits (K = 1e10 N m/rad on duke: λ_max ≈
+/// 4·10¹⁶ s⁻², absolute error ≈ 10 s⁻² against Ω₁² ≈ 540 s⁻²) and the
+/// mechanism test, relative to λ_max, would call them zero. So when the
+/// spectrum has a stiff part (above `STIFF_SPLIT · λ_ref`), its computed
+/// eigenvectors are kept and the soft part is re-solved by Rayleigh–Ritz on
+/// the computed soft subspace X, with `Xᵀ K_qq X` formed term by term
+/// ([`projected_stiffness`]). The subspace is accurate to ≈ ε λ_max / gap
+/// ≈ ε, so the soft eigenvalues are accurate to ≈ ε times their own scale
+/// and converge to the rigid-hinge limit as K_j → ∞.
+///
+/// Zero-frequency modes (mechanisms, rigid-body motion): `Ω² ≤
+/// mechanism_tolerance · λ_max` of the matrix they were solved from (the
+/// soft problem when there is a stiff part).
+fn split_eigen(
+    Z: &Mat<f64>,
+    K: &Mat<f64>,
+    modal_stiffness: &[f64],
+    springs: &[Spring],
+    lambda_ref: f64,
+    params: &CouplingParams,
+) -> Result<Vec<EigenPair>> {
+    let (values, vectors) = symmetric_eigen(&symmetrize(&(Z.transpose() * K * Z)))?;
+    let X = Z * &vectors;
+    let m = values.len();
+    let n_soft = values
+        .iter()
+        .filter(|&&l| l <= STIFF_SPLIT * lambda_ref)
+        .count();
+    let pairs_of = |values: &[f64], X: &Mat<f64>, offset: usize| -> Vec<EigenPair> {
+        let lam_max = values.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        values
+            .iter()
+            .enumerate()
+            .map(|(c, &lambda)| EigenPair {
+                lambda,
+                vector: (0..X.nrows()).map(|i| X[(i, offset + c)]).collect(),
+                // Round-off can push a mechanism's Ω² slightly negative.
+                mechanism: lambda <= params.mechanism_tolerance * lam_max,
+            })
+            .collect()
+    };
+    if n_soft == m || n_soft == 0 {
+        return Ok(pairs_of(&values, &X, 0));
+    }
+    let Xs = X.subcols(0, n_soft).to_owned();
+    let (soft_values, soft_vectors) =
+        symmetric_eigen(&projected_stiffness(&Xs, modal_stiffness, springs))?;
+    let mut pairs = pairs_of(&soft_values, &(&Xs * &soft_vectors), 0);
+    pairs.extend(
+        pairs_of(&values, &X, 0)
+            .into_iter()
+            .skip(n_soft)
+            .map(|p| EigenPair {
+                mechanism: false,
+                ..p
+            }),
+    );
+    Ok(pairs)
+}
+
+/// Eigenvalues (ascending) and eigenvectors (columns, in that order) of a
+/// symmetric matrix.
+///
+/// Errors: [`Error::Numerical`] if the solver fails or an eigenvalue is not
+/// finite.
+fn symmetric_eigen(A: &Mat<f64>) -> Result<(Vec<f64>, Mat<f64>)> {
+    let evd = A
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|e| Error::Numerical {
+            what: format!("system eigenproblem (Eq. 9): {e:?}"),
+        })?;
+    let s = evd.S().column_vector();
+    let U = evd.U();
+    let mut order: Vec<usize> = (0..A.nrows()).collect();
+    order.sort_by(|&a, &b| s[a].total_cmp(&s[b]));
+    let values: Vec<f64> = order.iter().map(|&j| s[j]).collect();
+    if values.iter().any(|v| !v.is_finite()) {
+        return Err(Error::Numerical {
+            what: "non-finite system eigenvalue (Eq. 9)".into(),
+        });
+    }
+    let vectors = Mat::from_fn(A.nrows(), A.ncols(), |i, c| U[(i, order[c])]);
+    Ok((values, vectors))
 }
 
 /// A functional on every mode of one component; an off-plate point is an

@@ -180,6 +180,64 @@ fn zero_stiffness_is_a_mechanism() {
     assert!(sys.omega[1] > 1.0);
 }
 
+/// A near-rigid hinge converges to the rigid limit (issue 16: K = 1e10 used
+/// to give eight spurious 0 Hz "mechanisms"). The reference is built
+/// independently of the split eigen-solve: the rigid hinge is the constraint
+/// `g_jᵀ q = 0` on every spring direction (the range of K_qq(K=1) − K_qq(0)),
+/// added to Eq. (7), and `Zᵀ diag(ω²) Z` on the enlarged null space.
+#[test]
+fn near_rigid_hinges_converge_to_the_rigid_limit() {
+    let base = |k_a: f64, k_b: f64| chain("clamped", 2e-3, 1e-3, 30.0, k_a, Some((-20.0, k_b)));
+    let (_, free) = synth(&base(0.0, 0.0), HingeConstraint::Paper);
+    let (_, unit) = synth(&base(1.0, 1.0), HingeConstraint::Paper);
+    let n = free.K_qq.nrows();
+    let springs = Mat::<f64>::from_fn(n, n, |i, j| unit.K_qq[(i, j)] - free.K_qq[(i, j)]);
+    let evd = springs.self_adjoint_eigen(Side::Lower).unwrap();
+    let s = evd.S().column_vector();
+    let smax = (0..n).map(|i| s[i].abs()).fold(0.0, f64::max);
+    let directions: Vec<usize> = (0..n).filter(|&i| s[i].abs() > 1e-12 * smax).collect();
+    let rows = free.C.nrows() + directions.len();
+    let C = Mat::<f64>::from_fn(rows, n, |r, j| {
+        if r < free.C.nrows() {
+            free.C[(r, j)]
+        } else {
+            evd.U()[(j, directions[r - free.C.nrows()])]
+        }
+    });
+    let (Z, _) = null_space(&C, 1e-3).unwrap();
+    let rigid = (Z.transpose() * &free.K_qq * &Z)
+        .self_adjoint_eigen(Side::Lower)
+        .unwrap();
+    let mut limit: Vec<f64> = (0..Z.ncols())
+        .map(|i| rigid.S().column_vector()[i].sqrt())
+        .collect();
+    limit.sort_by(f64::total_cmp);
+    let mut previous = vec![0.0; 6];
+    for k in [1e2, 1e4, 1e6, 1e8, 1e10, 1e12, 1e14] {
+        let (_, sys) = synth(&base(k, k), HingeConstraint::Paper);
+        assert_eq!(sys.n_mechanisms(), 0, "K = {k:e}: {:?}", &sys.omega[..6]);
+        for r in 0..6 {
+            // Rayleigh: a stiffer spring never lowers a frequency.
+            assert!(
+                sys.omega[r] >= previous[r] * (1.0 - 1e-12),
+                "K = {k:e}, mode {r}: {} after {}",
+                sys.omega[r],
+                previous[r]
+            );
+            previous[r] = sys.omega[r];
+            if k >= 1e10 {
+                let rel = (sys.omega[r] - limit[r]).abs() / limit[r];
+                assert!(
+                    rel < 1e-6,
+                    "K = {k:e}, mode {r}: {} vs rigid {} ({rel:e})",
+                    sys.omega[r],
+                    limit[r]
+                );
+            }
+        }
+    }
+}
+
 /// C Π = 0, Πᵀ Π = I, K_qq symmetric, and Πᵀ K Π = diag(Ω²).
 #[test]
 fn system_modes_satisfy_constraints_and_are_orthonormal() {
