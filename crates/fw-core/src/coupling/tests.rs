@@ -212,7 +212,7 @@ fn near_rigid_hinges_converge_to_the_rigid_limit() {
         .map(|i| rigid.S().column_vector()[i].sqrt())
         .collect();
     limit.sort_by(f64::total_cmp);
-    let mut previous = vec![0.0; 6];
+    let mut previous = [0.0; 6];
     for k in [1e2, 1e4, 1e6, 1e8, 1e10, 1e12, 1e14] {
         let (_, sys) = synth(&base(k, k), HingeConstraint::Paper);
         assert_eq!(sys.n_mechanisms(), 0, "K = {k:e}: {:?}", &sys.omega[..6]);
