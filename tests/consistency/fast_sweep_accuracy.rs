@@ -22,7 +22,7 @@
 use fw_core::aeroelastic::{Scheme, Solver};
 use fw_core::case::Case;
 use fw_core::pipeline::{self, FlutterModel};
-use fw_core::report::{CrossingKind, SweepResult};
+use fw_core::report::{CrossingKind, InstabilityKind, SweepResult};
 
 /// The duke lattice at twice its element size (Δx = 2.032 cm, the wakes
 /// as long in metres): 4 × fewer lattice states than the duke case.
@@ -39,6 +39,12 @@ fn coarse<'a>(overrides: &[(&'a str, &'a str)]) -> Vec<(&'a str, &'a str)> {
 }
 
 fn both(solver: Solver, overrides: &[(&str, &str)], speeds: &[f64]) -> (SweepResult, SweepResult) {
+    let (mut model, rho) = model(solver, overrides);
+    sweep_both(&mut model, rho, speeds)
+}
+
+/// The flutter model of the duke case with `overrides`, and the air density.
+fn model(solver: Solver, overrides: &[(&str, &str)]) -> (FlutterModel, f64) {
     let ov: Vec<(String, String)> = overrides
         .iter()
         .map(|(k, v)| (k.to_string(), v.to_string()))
@@ -48,13 +54,15 @@ fn both(solver: Solver, overrides: &[(&str, &str)], speeds: &[f64]) -> (SweepRes
     let system = pipeline::system_modes(&case, &comps).unwrap();
     let basis = pipeline::aero_basis(&case, &comps, solver).unwrap();
     let model = pipeline::flutter_model(&case, &system, &basis).unwrap();
-    let rho = case.flow.density;
-    let fast = pipeline::sweep_model(&model, rho, speeds, Scheme::Exact, &|_| {}).unwrap();
-    let full_model = FlutterModel {
-        transfer: None,
-        ..model
-    };
-    let full = pipeline::sweep_model(&full_model, rho, speeds, Scheme::Exact, &|_| {}).unwrap();
+    (model, case.flow.density)
+}
+
+/// The fast sweep of `model` and the full-order sweep of the same model.
+fn sweep_both(model: &mut FlutterModel, rho: f64, speeds: &[f64]) -> (SweepResult, SweepResult) {
+    let fast = pipeline::sweep_model(model, rho, speeds, Scheme::Exact, &|_| {}).unwrap();
+    let transfer = model.transfer.take();
+    let full = pipeline::sweep_model(model, rho, speeds, Scheme::Exact, &|_| {}).unwrap();
+    model.transfer = transfer;
     (fast, full)
 }
 
@@ -164,17 +172,57 @@ fn fast_matches_full_large_fold_theta_b_85() {
     assert_agree("theta_B = 85", &fast, &full, 1e-8);
 }
 
-/// Fig. 15's last angle: divergent from the first speed on. The flutter
-/// points, the divergence and the critical speed are compared; the branch
+/// Fig. 15's last angle: unstable from the first speed on (an unstable
+/// branch, and two real roots beyond z = 1 — an even number, so no root
+/// has crossed z = 1 and neither path calls it a divergence). The flutter
+/// points, the divergence and the critical point are compared; the branch
 /// roots are not: the first branch is a heavily damped real root among the
 /// wake's real lag roots, whose labelling on a 1 m/s grid can differ
 /// between the paths (docs/sweep.md, "A caveat on heavily damped
 /// branches"; the roots themselves are the same).
 #[test]
 #[ignore = "validation tier"]
-fn fast_matches_full_divergence_theta_c_85() {
+fn fast_matches_full_unstable_theta_c_85() {
     let speeds: Vec<f64> = (0..=35).map(|k| 5.0 + k as f64).collect();
     let (fast, full) = both(Solver::Fast, &coarse(&[("C.fold_angle", "85.0")]), &speeds);
-    assert!(fast.divergence.is_some());
+    for r in [&fast, &full] {
+        let c = r.critical.as_ref().expect("critical");
+        assert_eq!(c.kind, InstabilityKind::UnstableBelowRange, "{c:?}");
+        assert!(r.divergence.is_none(), "{:?}", r.divergence);
+    }
+    assert_eq!(fast.critical, full.critical);
     assert_points_agree("theta_C = 85", &fast, &full);
+}
+
+/// θ_C = 60°: branch 2 is unstable from 6.3 m/s and its pair meets on the
+/// real axis beyond z = 1 near 21 m/s — an unstable flutter branch turning
+/// real, not a divergence (issue 16: it was reported as "divergence at
+/// 21.00 m/s"). The static divergence, a real root crossing z = 1, is far
+/// higher (≈ 112.6 m/s on the full lattice); both paths find it at the same
+/// speed on the coarse lattice.
+#[test]
+#[ignore = "validation tier"]
+fn fast_matches_full_divergence_theta_c_60() {
+    let (mut model, rho) = model(Solver::Fast, &coarse(&[("C.fold_angle", "60.0")]));
+    let low: Vec<f64> = (1..=8).map(|k| 5.0 * k as f64).collect();
+    let (fast, full) = sweep_both(&mut model, rho, &low);
+    for r in [&fast, &full] {
+        assert!(r.divergence.is_none(), "{:?}", r.divergence);
+    }
+    let high: Vec<f64> = (0..=12).map(|k| 108.0 + k as f64).collect();
+    let (fast, full) = sweep_both(&mut model, rho, &high);
+    let (a, b) = (
+        fast.divergence
+            .clone()
+            .expect("fast: divergence in 108-120 m/s"),
+        full.divergence
+            .clone()
+            .expect("full: divergence in 108-120 m/s"),
+    );
+    eprintln!(
+        "theta_C = 60: divergence fast {:.4} full {:.4} m/s",
+        a.speed, b.speed
+    );
+    assert!(!a.below_range && !b.below_range);
+    assert!((a.speed - b.speed).abs() <= 0.01, "{a:?} vs {b:?}");
 }

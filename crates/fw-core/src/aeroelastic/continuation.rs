@@ -21,9 +21,9 @@
 //! contour searches, [`assign_local`], the dense solve where they cannot
 //! decide).
 //!
-//! Divergent at a speed: `det T(1) < 0` (an odd number of real roots beyond
-//! z = 1 of the whole coupled system, tracked or not) or a tracked branch
-//! root real and unstable. Every flutter point carries the estimate
+//! Divergent at a speed: `det T(1) < 0`, an odd number of real roots beyond
+//! z = 1 of the whole coupled system, tracked or not (a real root has
+//! crossed z = 1; an unstable pair turning real adds two). Every flutter point carries the estimate
 //! `|Re λ / (∂ Re λ/∂U)|` of its distance from the crossing; where that
 //! exceeds [`TrackParams::speed_tolerance`] the point is corrected along
 //! the branch until it does not.
@@ -509,15 +509,12 @@ pub fn sweep_continued(
     let partner_speed = |u: f64, g: c64, f: c64, rad: f64| solver.neighbour(u, 1.0, g, f, rad);
     let mut slope = vec![c64::new(0.0, 0.0); nb];
     let mut history = vec![state.lam.clone()];
-    // Divergent: det T(1) < 0 (an odd number of real roots beyond z = 1),
-    // or a tracked branch root real and unstable (with another real root
-    // beyond z = 1 the sign test alone misses it).
-    let tracked = |lam: &[c64]| lam.iter().any(|l| l.im == 0.0 && l.re > 0.0);
-    let mut first_divergent = if solver.divergent(u0)? || tracked(&state.lam) {
-        Some(0)
-    } else {
-        None
-    };
+    // Divergent: det T(1) < 0, an odd number of real roots beyond z = 1 —
+    // a real root has crossed z = 1 (λ = 0), the static stiffness is
+    // singular there. A complex pair that meets on the real axis beyond
+    // z = 1 (an unstable flutter branch turning real) adds two and is not
+    // a divergence.
+    let mut first_divergent = if solver.divergent(u0)? { Some(0) } else { None };
     progress(1);
     for k in 1..speeds.len() {
         let (s1, sl) = step(
@@ -536,7 +533,7 @@ pub fn sweep_continued(
         state = s1;
         slope = sl;
         history.push(state.lam.clone());
-        if first_divergent.is_none() && (solver.divergent(speeds[k])? || tracked(&state.lam)) {
+        if first_divergent.is_none() && solver.divergent(speeds[k])? {
             first_divergent = Some(k);
         }
         progress(1);
@@ -546,26 +543,7 @@ pub fn sweep_continued(
     })?;
     let divergence = divergence_point(speeds, first_divergent, params, &mut |u| {
         evals += 1;
-        if solver.divergent(u)? {
-            return Ok(true);
-        }
-        // The tracked roots at u, by Newton from the grid roots around it.
-        let k = speeds
-            .partition_point(|&v| v < u)
-            .clamp(1, speeds.len() - 1);
-        let w = (u - speeds[k - 1]) / (speeds[k] - speeds[k - 1]);
-        let guesses: Vec<c64> = history[k - 1]
-            .iter()
-            .zip(&history[k])
-            .map(|(a, b)| a + (b - a) * w)
-            .collect();
-        let roots: Vec<c64> = solver
-            .newton_roots(u, 1.0, &guesses)?
-            .into_iter()
-            .flatten()
-            .map(|r| r.lambda)
-            .collect();
-        Ok(tracked(&roots))
+        solver.divergent(u)
     })?;
     // The distance of each refined point from the crossing of its root,
     // |Re λ / (∂ Re λ/∂U)|; a point farther than the speed tolerance is

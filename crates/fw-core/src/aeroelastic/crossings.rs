@@ -5,8 +5,11 @@
 //! refined by the Illinois variant of regula falsi on the tracked branch
 //! until the bracket is below [`TrackParams::speed_tolerance`]: onsets
 //! (− → +) and offsets (+ → −), hump modes included. Divergence: the lowest
-//! speed with a real root `z > 1` (zero frequency, positive damping),
-//! refined by bisection. The critical point is the lowest onset or
+//! speed at which a real root has crossed z = 1 (λ = 0, zero frequency)
+//! into instability — an odd number of real roots beyond z = 1, where the
+//! static aeroelastic stiffness turns singular — refined by bisection. An
+//! unstable flutter branch whose pair meets on the real axis stays a
+//! flutter branch. The critical point is the lowest onset or
 //! divergence — unless the system is already unstable at the first speed
 //! (a tracked branch with Re λ > 0 there, or divergent there): then the
 //! critical point is [`InstabilityKind::UnstableBelowRange`] at the first
@@ -74,12 +77,21 @@ pub(super) fn refine_flutter(
     Ok((a.0 + t * (b.0 - a.0), a.1 + (b.1 - a.1) * t))
 }
 
-/// Largest real positive λ among the real roots at `speed`, if any.
+/// Whether an odd number of the roots are real with λ > 0 (z > 1): a real
+/// root has crossed z = 1 (λ = 0), where the static aeroelastic stiffness
+/// is singular — `det(I − S) < 0`, the dense form of the fast path's
+/// `det T(1) < 0`. A complex pair meeting on the real axis beyond z = 1 (an
+/// unstable flutter branch turning real) adds two real roots and is not a
+/// divergence; a pair counts the same whether its near-real members are
+/// classified real or complex.
 pub(super) fn divergent(r: &Roots) -> bool {
-    r.lambda
+    let beyond = r
+        .lambda
         .iter()
         .zip(&r.real)
-        .any(|(l, &re)| re && l.im == 0.0 && l.re > 0.0)
+        .filter(|(l, re)| **re && l.im == 0.0 && l.re > 0.0)
+        .count();
+    beyond % 2 == 1
 }
 
 /// Every sign change of a branch's damping between two grid speeds, refined

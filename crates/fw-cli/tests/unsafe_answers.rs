@@ -1,11 +1,15 @@
 //! Regression tests of issue 16, section 1 (unsafe answers), on the real
-//! binary: a system already unstable at the first speed of a sweep is
-//! reported as "unstable below the sweep range" with its branches, never
-//! as a later crossing. Reproductions from the issue:
-//! `--speeds 15:40:0.25` (branch 2 unstable from 11.35 m/s), a dense
-//! fluid (`flow.density = 1e3`), a hinge without stiffness (divergent at the
-//! first speed) and a fold-angle study across the angle where the first
-//! speed turns unstable.
+//! binary, with the issue's reproductions:
+//! - a system already unstable at the first speed of a sweep is reported as
+//!   "unstable below the sweep range" with its branches, never as a later
+//!   crossing: `--speeds 15:40:0.25` (branch 2 unstable from 11.35 m/s), a
+//!   dense fluid (`flow.density = 1e3`), a hinge without stiffness
+//!   (divergent at the first speed) and a fold-angle study across the angle
+//!   where the first speed turns unstable;
+//! - an unstable flutter branch turning real is not a divergence
+//!   (`C.fold_angle = 60`);
+//! - near-rigid hinges converge to the rigid limit instead of creating
+//!   zero-frequency "mechanisms" (`B.hinge.stiffness = 1e9`, `1e10`).
 
 use std::process::{Command, Output};
 
@@ -76,4 +80,36 @@ fn a_study_never_reports_a_later_crossing_as_critical() {
     for c in &crit[3..] {
         assert_eq!(c["speed"], 5.0);
     }
+}
+
+#[test]
+fn an_unstable_branch_turning_real_is_not_a_divergence() {
+    let d = fw_json(&["sweep", "--set", "C.fold_angle=60"]);
+    assert!(d["divergence"].is_null(), "{}", d["divergence"]);
+    assert_eq!(d["critical"]["kind"], "flutter", "{}", d["critical"]);
+    // The static divergence, a real root crossing z = 1, lies near 112 m/s.
+    let d = fw_json(&["sweep", "--set", "C.fold_angle=60", "--speeds", "100:125:1"]);
+    let u = d["divergence"]["speed"].as_f64().expect("a divergence");
+    assert!((112.0..113.5).contains(&u), "divergence at {u} m/s");
+    assert_ne!(d["divergence"]["below_range"], true);
+}
+
+#[test]
+fn near_rigid_hinges_give_the_rigid_limit() {
+    let critical = |k: &str| {
+        let d = fw_json(&["sweep", "--set", &format!("B.hinge.stiffness={k}")]);
+        assert_eq!(
+            d["critical"]["kind"], "flutter",
+            "K_A = {k}: {}",
+            d["critical"]
+        );
+        d["critical"]["speed"].as_f64().unwrap()
+    };
+    let (u7, u10) = (critical("1e7"), critical("1e10"));
+    assert!((u7 - u10).abs() < 1e-3 * u7, "{u7} vs {u10} m/s");
+    let m = fw_json(&["modes", "--set", "B.hinge.stiffness=1e10"]);
+    let mechanism = m["system"]["mechanism"].as_array().unwrap();
+    assert!(mechanism.iter().all(|x| x == false), "{}", m["system"]);
+    let f1 = m["system"]["frequencies_hz"][0].as_f64().unwrap();
+    assert!((3.70..3.72).contains(&f1), "f1 = {f1} Hz");
 }
