@@ -215,7 +215,13 @@ pub fn sweep_full(
     params: &TrackParams,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<SweepResult> {
-    check_sweep(structure, lattice.panel_length, density, speeds)?;
+    check_sweep(
+        "flow.speeds",
+        structure,
+        lattice.panel_length,
+        density,
+        speeds,
+    )?;
     let src = FullOrder {
         lattice,
         structure,

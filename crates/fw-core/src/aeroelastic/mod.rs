@@ -24,6 +24,7 @@
 //!   continuation of the branch roots on the condensed system.
 
 use crate::aero::{LatticeMap, LatticeTransfer};
+use crate::case::ranges;
 use crate::error::{Error, Result};
 use crate::report::SweepResult;
 
@@ -57,21 +58,32 @@ pub enum Solver {
 
 crate::keyword::keyword_enum!(Solver, "solver", { Fast => "fast", Full => "full" });
 
-/// Input checks shared by both sweeps: the density, and the resolution of
-/// the structural frequencies by the lattice step at the lowest speed.
+/// Input checks shared by both sweeps and the state space: the density
+/// (0, no air, up to [`ranges::DENSITY`]), every speed within
+/// [`ranges::SPEED`], and the resolution of the structural frequencies by
+/// the lattice step at the lowest speed ([`check_resolution`]).
+/// `key` names the speeds in errors (`flow.speeds` for a sweep, `speed`
+/// for one state space).
 pub(crate) fn check_sweep(
+    key: &str,
     structure: &Structure,
     panel_length: f64,
     density: f64,
     speeds: &[f64],
 ) -> Result<()> {
-    if !(density.is_finite() && density >= 0.0) {
+    if !(density.is_finite() && (0.0..=ranges::DENSITY.hi).contains(&density)) {
         return Err(Error::input(
             "flow.density",
-            "must be non-negative and finite",
+            format!(
+                "must lie in [0, {}] kg/m^3, got {density}",
+                ranges::DENSITY.hi
+            ),
         ));
     }
-    if let Some(&u0) = speeds.first() {
+    for &u in speeds {
+        ranges::SPEED.check(key, u)?;
+    }
+    if let Some(&u0) = speeds.iter().min_by(|a, b| a.total_cmp(b)) {
         check_resolution(structure, panel_length, u0)?;
     }
     Ok(())
@@ -95,7 +107,13 @@ pub fn sweep_fast(
     params: &TrackParams,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<SweepResult> {
-    check_sweep(structure, lattice.panel_length, density, speeds)?;
+    check_sweep(
+        "flow.speeds",
+        structure,
+        lattice.panel_length,
+        density,
+        speeds,
+    )?;
     let solver = FastOrder {
         aero,
         full: FullOrder {

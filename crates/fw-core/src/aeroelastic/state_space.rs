@@ -114,6 +114,11 @@ pub fn transition(
 }
 
 /// The Eq. (20) pencil at one airspeed.
+///
+/// Errors: [`Error::Input`] at `speed` for a speed outside
+/// [`crate::case::ranges::SPEED`] or one whose lattice step does not
+/// resolve the structural frequencies, at `flow.density` for a density out
+/// of range.
 pub fn pencil(
     map: &LatticeMap,
     structure: &Structure,
@@ -130,6 +135,7 @@ pub fn pencil(
             "structure and aero operator sizes differ",
         ));
     }
+    super::check_sweep("speed", structure, map.panel_length, density, &[speed])?;
     let blocks = StructuralBlocks::new(structure, map.dt(speed), density * speed, scheme);
     let N = n + 2 * R;
     let mut lhs = Mat::<f64>::zeros(N, N);

@@ -32,6 +32,8 @@
 //! | `components[i].fold_angle` | 0° |
 //! | `components[i].strips`, `wake_panels` | none: required by the vortex lattice only |
 
+pub mod ranges;
+
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
@@ -370,9 +372,9 @@ impl Case {
                 Ok(())
             }
         };
-        positive("flow.density", self.flow.density)?;
+        ranges::DENSITY.check("flow.density", self.flow.density)?;
         let [start, stop, step] = self.flow.speeds;
-        positive("flow.speeds[0]", start)?;
+        ranges::SPEED.check("flow.speeds[0]", start)?;
         positive("flow.speeds[2]", step)?;
         if !stop.is_finite() || stop < start {
             return Err(Error::input(
@@ -380,6 +382,7 @@ impl Case {
                 format!("stop speed {stop} is below the start speed {start}"),
             ));
         }
+        ranges::SPEED.check("flow.speeds[1]", stop)?;
         grid("flow.speeds", start, stop, step)?;
         if let Some(dx) = self.lattice.panel_length {
             positive("lattice.panel_length", dx)?;
@@ -397,13 +400,7 @@ impl Case {
         if self.modes.system_modes == 0 {
             return Err(Error::input("modes.system_modes", "must be at least 1"));
         }
-        let xi = self.modes.damping_ratio;
-        if !(xi.is_finite() && (0.0..1.0).contains(&xi)) {
-            return Err(Error::input(
-                "modes.damping_ratio",
-                format!("must lie in [0, 1), got {xi}"),
-            ));
-        }
+        ranges::DAMPING_RATIO.check("modes.damping_ratio", self.modes.damping_ratio)?;
         if let Some(r) = &self.reference {
             if let Some(s) = r.area {
                 positive("reference.area", s)?;
@@ -414,8 +411,8 @@ impl Case {
         }
         for (name, m) in &self.materials {
             let p = format!("materials.{name}");
-            positive(&format!("{p}.youngs_modulus"), m.youngs_modulus)?;
-            positive(&format!("{p}.density"), m.density)?;
+            ranges::YOUNGS_MODULUS.check(&format!("{p}.youngs_modulus"), m.youngs_modulus)?;
+            ranges::MATERIAL_DENSITY.check(&format!("{p}.density"), m.density)?;
             let nu = m.poisson_ratio;
             if !(nu.is_finite() && nu > -1.0 && nu < 0.5) {
                 return Err(Error::input(
@@ -473,6 +470,23 @@ impl Case {
         positive(&format!("{p}.root_chord"), c.root_chord)?;
         positive(&format!("{p}.tip_chord"), c.tip_chord)?;
         positive(&format!("{p}.span"), c.span)?;
+        let size = c.root_chord.min(c.tip_chord).min(c.span);
+        if ranges::THICKNESS_RATIO
+            .check("", c.thickness / size)
+            .is_err()
+        {
+            return Err(Error::input(
+                format!("{p}.thickness"),
+                format!(
+                    "{} m is {} of the plate's smallest size {size} m; must lie in [{}, {}] of it ({})",
+                    ranges::number(c.thickness),
+                    ranges::number(c.thickness / size),
+                    ranges::number(ranges::THICKNESS_RATIO.lo),
+                    ranges::number(ranges::THICKNESS_RATIO.hi),
+                    ranges::THICKNESS_RATIO.reason
+                ),
+            ));
+        }
         if !(c.le_sweep_deg.is_finite() && c.le_sweep_deg.abs() < 80.0) {
             return Err(Error::input(
                 format!("{p}.le_sweep"),
@@ -520,13 +534,18 @@ impl Case {
             }
             return Ok(());
         }
+        let prev = &self.components[i - 1];
+        ranges::check_fold(
+            &format!("{p}.fold_angle"),
+            prev.fold_angle_deg,
+            c.fold_angle_deg,
+        )?;
         if c.support == Some(Support::Clamped) {
             return Err(Error::input(
                 format!("{p}.support"),
                 "only the first component can be clamped; later ones hang on their hinge",
             ));
         }
-        let prev = &self.components[i - 1];
         let hinge_chord = prev.tip_chord;
         let tol = 1e-6 * hinge_chord.max(1e-3);
         if (c.root_chord - hinge_chord).abs() > tol {
@@ -547,12 +566,7 @@ impl Case {
                 ),
             ));
         };
-        if !(h.stiffness.is_finite() && h.stiffness >= 0.0) {
-            return Err(Error::input(
-                format!("{p}.hinge.stiffness"),
-                format!("must be non-negative and finite, got {}", h.stiffness),
-            ));
-        }
+        ranges::HINGE_STIFFNESS.check(&format!("{p}.hinge.stiffness"), h.stiffness)?;
         if h.points.is_empty() {
             return Err(Error::input(
                 format!("{p}.hinge.points"),

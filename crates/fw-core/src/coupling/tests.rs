@@ -141,7 +141,7 @@ fn rigid_flap_on_hinge_springs_matches_analytic_frequency() {
     let expect = (3.0 * k / (rho * h * c * l.powi(3) / 3.0)).sqrt();
     for theta in [0.0, 40.0, -65.0] {
         for form in [HingeConstraint::Paper, HingeConstraint::Projected] {
-            let case = chain("clamped", 0.02, h, theta, k, None);
+            let case = chain("clamped", 0.01, h, theta, k, None);
             let (_, sys) = synth(&case, form);
             let rel = (sys.omega[0] - expect).abs() / expect;
             assert!(

@@ -211,13 +211,15 @@ pub fn study_flutter(
 /// The `fw aero` report of a case: the steady rigid-wing solution at
 /// `alpha` [rad] and, for the R system modes, the generalized aerodynamic
 /// forces at the reduced frequencies `ks` (k = ω c_ref / 2U).
+///
+/// Errors: [`Error::Input`] at `alpha` outside
+/// [`crate::case::ranges::ALPHA`] (in degrees), at `reduced_frequency`
+/// for a negative or non-finite k.
 pub fn aero_report(case: &Case, alpha: f64, ks: &[f64]) -> Result<crate::aero::AeroReport> {
-    if !alpha.is_finite() {
-        return Err(Error::input("--alpha", "must be finite"));
-    }
+    crate::case::ranges::ALPHA.check("alpha", alpha.to_degrees())?;
     if let Some(k) = ks.iter().find(|k| !(k.is_finite() && **k >= 0.0)) {
         return Err(Error::input(
-            "--reduced-frequency",
+            "reduced_frequency",
             format!("must be non-negative and finite, got {k}"),
         ));
     }
@@ -235,12 +237,7 @@ pub fn aero_report(case: &Case, alpha: f64, ks: &[f64]) -> Result<crate::aero::A
 
 /// The Eq. (20) pencil of a case at one airspeed `speed` [m/s].
 pub fn state_space(case: &Case, speed: f64, scheme: Scheme) -> Result<Pencil> {
-    if !(speed.is_finite() && speed > 0.0) {
-        return Err(Error::input(
-            "speed",
-            format!("must be positive and finite, got {speed}"),
-        ));
-    }
+    crate::case::ranges::SPEED.check("speed", speed)?;
     let comps = super::component_modes(case)?;
     let system = super::system_modes(case, &comps)?;
     let basis = aero_basis(case, &comps, Solver::Full)?;
