@@ -203,6 +203,68 @@ pub struct SamplePoints {
     pub ranges: Vec<Range<usize>>,
 }
 
+/// The largest lattice a case may ask for: the dense n × n blocks of the
+/// lattice map, the per-thread one-step maps and eigen workspaces come to
+/// about [`DENSE_COPIES`] n² doubles (n = wing + wake elements); more than
+/// this many bytes is refused before anything is allocated [B] (8 GiB).
+pub const MAX_LATTICE_BYTES: f64 = 8.0 * 1024.0 * 1024.0 * 1024.0;
+
+/// Dense n × n matrices of doubles alive at once at the peak of a sweep
+/// (the estimate behind [`MAX_LATTICE_BYTES`]).
+pub const DENSE_COPIES: f64 = 6.0;
+
+/// Estimated peak memory of a lattice of `n_state` elements [B].
+pub fn estimated_bytes(n_state: f64) -> f64 {
+    DENSE_COPIES * 8.0 * n_state * n_state
+}
+
+/// Refuse a lattice whose estimated memory exceeds [`MAX_LATTICE_BYTES`],
+/// from the element counts alone (no allocation), naming the key that
+/// contributes most: a component's `strips` (strips finer than the
+/// elements are long), its `wake_panels`, or `lattice.panel_length`.
+fn check_size(geometry: &Geometry, spec: &LatticeSpec) -> Result<()> {
+    let dx = spec.panel_length;
+    let mut n_state = 0.0;
+    let mut largest = (0.0, String::from("lattice.panel_length"));
+    for (ci, comp) in geometry.components.iter().enumerate() {
+        let ns = spec.strips[ci] as f64;
+        // Wing elements: about the mean chord over Δx per strip (≥ 1).
+        let mean_chord = 0.5 * (comp.chord(0.0) + comp.chord(comp.span));
+        let per_strip = (mean_chord / dx).max(1.0);
+        let wing = ns * per_strip;
+        let wake = ns * spec.wake_panels[ci] as f64;
+        n_state += wing + wake;
+        // Strips narrower than the elements are long: the strip count is
+        // the cause of both counts.
+        let (wing_key, wake_key) = if comp.span / ns.max(1.0) < dx {
+            let k = format!("components[{ci}].strips");
+            (k.clone(), k)
+        } else {
+            (
+                String::from("lattice.panel_length"),
+                format!("components[{ci}].wake_panels"),
+            )
+        };
+        for (count, key) in [(wing, wing_key), (wake, wake_key)] {
+            if count > largest.0 {
+                largest = (count, key);
+            }
+        }
+    }
+    let bytes = estimated_bytes(n_state);
+    if bytes <= MAX_LATTICE_BYTES {
+        return Ok(());
+    }
+    Err(Error::input(
+        largest.1,
+        format!(
+            "the lattice would have about {n_state:.3e} elements, an estimated {:.3e} GiB against the limit of {:.0} GiB: coarsen it",
+            bytes / 1024f64.powi(3),
+            MAX_LATTICE_BYTES / 1024f64.powi(3)
+        ),
+    ))
+}
+
 fn lerp(a: Vec3, b: Vec3, t: f64) -> Vec3 {
     a + (b - a) * t
 }
@@ -235,6 +297,7 @@ impl Lattice {
                 format!("must lie in [0, 1], got {alpha}"),
             ));
         }
+        check_size(geometry, spec)?;
         // Counts first: state indices of the wake follow all wing elements.
         let mut strips = Vec::new();
         let mut n_wing = 0;

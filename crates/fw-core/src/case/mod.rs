@@ -708,7 +708,12 @@ pub fn grid(key: &str, start: f64, stop: f64, step: f64) -> Result<Vec<f64>> {
     if count.is_nan() || count > MAX_GRID_VALUES as f64 {
         return Err(Error::input(
             key,
-            format!("{count:.3e} values ({start}:{stop}:{step}); at most {MAX_GRID_VALUES}"),
+            format!(
+                "{count:.3e} values ({}:{}:{}); at most {MAX_GRID_VALUES}",
+                ranges::number(start),
+                ranges::number(stop),
+                ranges::number(step)
+            ),
         ));
     }
     let n = count as usize;
