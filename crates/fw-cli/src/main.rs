@@ -53,11 +53,18 @@ enum Command {
     Study(study::StudyCmd),
 }
 
+/// `--threads` beyond this many per core only adds overhead.
+const MAX_THREADS_PER_CORE: usize = 4;
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     if let Some(n) = cli.threads {
-        if n == 0 {
-            eprintln!("error: --threads: must be at least 1");
+        let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+        if n == 0 || n > MAX_THREADS_PER_CORE * cores {
+            eprintln!(
+                "error: --threads: must lie in 1..={} ({MAX_THREADS_PER_CORE} per core on this machine's {cores}), got {n}",
+                MAX_THREADS_PER_CORE * cores
+            );
             return ExitCode::from(2);
         }
         let _ = rayon::ThreadPoolBuilder::new()

@@ -7,11 +7,11 @@ use fw_core::geometry::Vec3;
 use fw_core::pipeline;
 use numpy::Complex64;
 use numpy::ndarray::{Array1, Array2, Array3};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
 
 use crate::case::PyCase;
-use crate::convert::to_dict;
+use crate::convert::{float_vector, to_dict};
 use crate::errors::IntoPy;
 
 /// Result of `aero(case, …)`: steady rigid-wing lift and the GAF matrices.
@@ -99,11 +99,12 @@ pub fn aero(
     py: Python<'_>,
     case: PyCase,
     alpha_deg: f64,
-    reduced_frequencies: Option<PyReadonlyArray1<'_, f64>>,
+    reduced_frequencies: Option<Bound<'_, PyAny>>,
 ) -> PyResult<PyAeroResult> {
-    let ks: Vec<f64> = reduced_frequencies
-        .map(|a| a.as_array().to_vec())
-        .unwrap_or_default();
+    let ks: Vec<f64> = match reduced_frequencies {
+        Some(a) => float_vector("reduced_frequencies", &a)?,
+        None => Vec::new(),
+    };
     let c = case.inner.clone();
     let inner = py
         .detach(move || pipeline::aero_report(&c, alpha_deg.to_radians(), &ks))

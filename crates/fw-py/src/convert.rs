@@ -1,6 +1,7 @@
 //! Python ↔ plain data conversions (TOML values for overrides, JSON values
 //! for `to_dict()`, numpy arrays).
 
+use numpy::{AllowTypeChange, PyArrayLike1, PyArrayLike2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
@@ -11,7 +12,12 @@ pub fn py_to_toml(path: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
         return Ok(toml::Value::Boolean(v.extract()?));
     }
     if v.is_instance_of::<PyInt>() {
-        return Ok(toml::Value::Integer(v.extract()?));
+        return v.extract::<i64>().map(toml::Value::Integer).map_err(|_| {
+            PyValueError::new_err(format!(
+                "{path}: integer {} is beyond the 64-bit range of a case value",
+                v.str().map(|s| s.to_string()).unwrap_or_default()
+            ))
+        });
     }
     if v.is_instance_of::<PyFloat>() {
         return Ok(toml::Value::Float(v.extract()?));
@@ -77,4 +83,50 @@ pub fn to_dict<'py, T: serde::Serialize>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let v = serde_json::to_value(value).map_err(|e| PyValueError::new_err(e.to_string()))?;
     json_to_py(py, &v)
+}
+
+/// A 1-D array of floats from any array-like (list, tuple, numpy array of
+/// ints, float32 or float64); a ValueError naming the argument `name`
+/// otherwise.
+pub fn float_vector(name: &str, v: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let a = v
+        .extract::<PyArrayLike1<'_, f64, AllowTypeChange>>()
+        .map_err(|_| not_an_array(name, v, "a 1-D array of numbers"))?;
+    Ok(a.as_array().to_vec())
+}
+
+/// Rows of a 2-D array of floats with `cols` columns from any array-like;
+/// a ValueError naming the argument `name` otherwise.
+pub fn float_rows(name: &str, v: &Bound<'_, PyAny>, cols: usize) -> PyResult<Vec<Vec<f64>>> {
+    let a = v
+        .extract::<PyArrayLike2<'_, f64, AllowTypeChange>>()
+        .map_err(|_| not_an_array(name, v, &format!("an array of shape (n, {cols})")))?;
+    let a = a.as_array();
+    if a.ncols() != cols {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected an array of shape (n, {cols}), got {:?}",
+            a.shape()
+        )));
+    }
+    Ok(a.rows().into_iter().map(|r| r.to_vec()).collect())
+}
+
+/// A non-negative index from a Python int; ValueError (not OverflowError)
+/// naming the argument `name` for a negative or huge one.
+pub fn index(name: &str, v: &Bound<'_, PyAny>) -> PyResult<usize> {
+    v.extract::<usize>().map_err(|_| {
+        PyValueError::new_err(format!(
+            "{name}: expected a non-negative integer index, got {}",
+            v.repr().map(|s| s.to_string()).unwrap_or_default()
+        ))
+    })
+}
+
+fn not_an_array(name: &str, v: &Bound<'_, PyAny>, what: &str) -> PyErr {
+    let ty = v
+        .get_type()
+        .name()
+        .map(|s| s.to_string())
+        .unwrap_or_default();
+    PyValueError::new_err(format!("{name}: expected {what}, got {ty}"))
 }

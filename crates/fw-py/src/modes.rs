@@ -9,13 +9,12 @@ use fw_core::pipeline;
 use fw_core::report::ModesReport;
 use fw_core::structure::PlateModes;
 use numpy::ndarray::{Array1, Array2, Array3};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray2};
-use pyo3::exceptions::PyValueError;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::case::PyCase;
-use crate::convert::to_dict;
+use crate::convert::{float_rows, index, to_dict};
 use crate::errors::IntoPy;
 
 /// Natural modes of one plate component, in its own frame ζηξ (ζ streamwise
@@ -99,19 +98,16 @@ impl PyComponentModes {
     fn evaluate<'py>(
         &self,
         py: Python<'py>,
-        points: PyReadonlyArray2<'py, f64>,
+        points: Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray3<f64>>> {
-        let a = points.as_array();
-        if a.ncols() != 2 {
-            return Err(PyValueError::new_err(format!(
-                "points: expected an array of shape (n, 2), got {:?}",
-                a.shape()
-            )));
-        }
-        let pts: Vec<[f64; 2]> = a.rows().into_iter().map(|r| [r[0], r[1]]).collect();
+        let pts: Vec<[f64; 2]> = float_rows("points", &points, 2)?
+            .into_iter()
+            .map(|r| [r[0], r[1]])
+            .collect();
         let modes = self.modes.clone();
+        let pts_len = pts.len();
         let field = py.detach(move || modes.evaluate_many(&pts)).py_err()?;
-        let (nm, np) = (field.w.len(), a.nrows());
+        let (nm, np) = (field.w.len(), pts_len);
         Ok(Array3::from_shape_fn((nm, np, 3), |(m, i, k)| match k {
             0 => field.w[m][i],
             1 => field.dw_dzeta[m][i],
@@ -175,7 +171,12 @@ impl PySystemModes {
     /// deflection [m/√kg], `u_zeta`, `u_eta` (n,) in-plane displacement
     /// [m/√kg] (3-D hinge kinematics; zero otherwise), `displacement` (n, 3)
     /// = R(θ) (u_ζ, u_η, w) (= w·normal without in-plane motion).
-    fn shape<'py>(&self, py: Python<'py>, mode: usize) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    fn shape<'py>(
+        &self,
+        py: Python<'py>,
+        mode: Bound<'py, PyAny>,
+    ) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let mode = index("mode", &mode)?;
         let (sys, comps, case) = (
             self.system.clone(),
             self.components.clone(),

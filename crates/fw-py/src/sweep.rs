@@ -3,13 +3,13 @@
 use fw_core::aeroelastic::{Pencil, Scheme, Solver};
 use fw_core::report::SweepResult;
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::case::PyCase;
-use crate::convert::to_dict;
+use crate::convert::{float_vector, to_dict};
 use crate::errors::IntoPy;
 
 /// Result of `sweep(case, speeds)`: per tracked branch the damping Re λ
@@ -93,7 +93,7 @@ impl PySweepResult {
 pub fn sweep(
     py: Python<'_>,
     case: PyCase,
-    speeds: Option<PyReadonlyArray1<'_, f64>>,
+    speeds: Option<Bound<'_, PyAny>>,
     solver: &str,
     scheme: &str,
 ) -> PyResult<PySweepResult> {
@@ -101,7 +101,7 @@ pub fn sweep(
     let solver: Solver = solver.parse().py_err()?;
     let c = case.inner.clone();
     let u: Vec<f64> = match speeds {
-        Some(a) => a.as_array().to_vec(),
+        Some(a) => float_vector("speeds", &a)?,
         None => c.speeds(),
     };
     let inner = py
@@ -249,14 +249,14 @@ pub fn study(
     py: Python<'_>,
     case: PyCase,
     path: String,
-    values: PyReadonlyArray1<'_, f64>,
+    values: Bound<'_, PyAny>,
     quantity: &str,
     solver: &str,
     scheme: &str,
 ) -> PyResult<PyStudyResult> {
     let scheme: Scheme = scheme.parse().py_err()?;
     let solver: Solver = solver.parse().py_err()?;
-    let vals = values.as_array().to_vec();
+    let vals = float_vector("values", &values)?;
     let c = case.inner.clone();
     let nan = f64::NAN;
     match quantity {

@@ -164,8 +164,19 @@ pub(super) fn divergence_point(
     }))
 }
 
-/// Speeds of a sweep: at least two, positive, increasing.
+/// Speeds of a sweep: at least two, at most [`crate::case::MAX_GRID_VALUES`],
+/// positive, increasing.
 pub(super) fn check_speeds(speeds: &[f64]) -> Result<()> {
+    if speeds.len() > crate::case::MAX_GRID_VALUES {
+        return Err(Error::input(
+            "flow.speeds",
+            format!(
+                "{} speeds; at most {}",
+                speeds.len(),
+                crate::case::MAX_GRID_VALUES
+            ),
+        ));
+    }
     if speeds.len() < 2 {
         return Err(Error::input(
             "flow.speeds",

@@ -394,8 +394,14 @@ impl Case {
                 format!("must lie in [0, 1], got {a}"),
             ));
         }
-        if self.modes.component_modes == 0 {
-            return Err(Error::input("modes.component_modes", "must be at least 1"));
+        if !(1..=MAX_COMPONENT_MODES).contains(&self.modes.component_modes) {
+            return Err(Error::input(
+                "modes.component_modes",
+                format!(
+                    "must lie in 1..={MAX_COMPONENT_MODES} (more plate modes than that add nothing to a model of tens of system modes and cost minutes), got {}",
+                    self.modes.component_modes
+                ),
+            ));
         }
         if self.modes.system_modes == 0 {
             return Err(Error::input("modes.system_modes", "must be at least 1"));
@@ -683,6 +689,10 @@ fn validate_pads(path: &str, h: &Hinge, chord: f64, tol: f64) -> Result<()> {
 /// Most values a grid ([`grid`]) may hold: speeds of a sweep, values of a
 /// study.
 pub const MAX_GRID_VALUES: usize = 100_000;
+
+/// Most elastic modes per component (`modes.component_modes`): 100 take
+/// about 10 s per plate on the default mesh.
+pub const MAX_COMPONENT_MODES: usize = 100;
 
 /// `start, start + step, …` up to `stop` inclusive (to a rounding
 /// tolerance): the one grid of the interfaces (`flow.speeds`, `--speeds`,

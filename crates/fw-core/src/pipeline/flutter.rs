@@ -63,6 +63,12 @@ pub struct FlutterModel {
 /// The flutter model of a configuration from its system modes and the
 /// aerodynamic basis of its geometry (cheap: projections only).
 pub fn flutter_model(case: &Case, system: &SystemModes, basis: &AeroBasis) -> Result<FlutterModel> {
+    if case.support(0) == crate::structure::Support::Free {
+        return Err(Error::input(
+            "components[0].support",
+            "a free chain's rigid-body modes (0 Hz) need flight dynamics (trim, gravity, inertia coupling) that the flutter model does not have: clamp the root (`fw modes` takes a free chain)",
+        ));
+    }
     let R = case.modes.system_modes;
     let modal = system.truncated(R, case.modes.damping_ratio)?;
     if system.offsets != basis.offsets {
