@@ -113,3 +113,20 @@ fn near_rigid_hinges_give_the_rigid_limit() {
     let f1 = m["system"]["frequencies_hz"][0].as_f64().unwrap();
     assert!((3.70..3.72).contains(&f1), "f1 = {f1} Hz");
 }
+
+/// Issue 16 §3: valid fine meshes used to fail ("shift-invert Lanczos …
+/// did not converge") when the residual stalled at the shift-invert
+/// solve's accuracy above the tolerance.
+#[test]
+fn a_fine_mesh_converges() {
+    let f1 = |m: &Value| m["system"]["frequencies_hz"][0].as_f64().unwrap();
+    let (fine, nominal) = (
+        f1(&fw_json(&["modes", "--set", "C.mesh=[90,90]"])),
+        f1(&fw_json(&["modes"])),
+    );
+    // Refining C alone moves the first system mode by mesh convergence only.
+    assert!(
+        (fine - nominal).abs() < 1e-2 * nominal,
+        "f1 {fine} vs {nominal} Hz"
+    );
+}

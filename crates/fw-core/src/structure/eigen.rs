@@ -23,7 +23,8 @@ use faer::{Mat, MatMut, Side};
 
 use crate::error::{Error, Result};
 
-/// Knobs of the shift-invert Lanczos solver.
+/// Knobs of the shift-invert Lanczos solver (a pair that stalls above
+/// `tolerance` but at most [`STALL_ACCEPT`] is accepted, see [`stalled`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct LanczosParams {
     /// Relative residual tolerance `‖Kφ − λMφ‖₂ / ‖Kφ‖₂` [-]. Default 1e-7:
@@ -173,6 +174,29 @@ impl ShiftInvert {
 /// K and M must be symmetric, stored in full (both triangles); the lower
 /// triangle of `K − σM` is factored. Errors: [`Error::Singular`] if the
 /// factorisation fails (K − σM not positive definite),
+/// Residuals at or below this are accepted once they stop improving
+/// ([`stalled`]) [-].
+pub(crate) const STALL_ACCEPT: f64 = 1e-5;
+
+/// Whether the worst wanted residual has stalled at an attainable level:
+/// at most [`STALL_ACCEPT`] and not halved over the last three restarts.
+///
+/// The residual of a Ritz pair cannot fall below the accuracy of the
+/// shift-invert solve, ≈ ε cond(K − σM), which grows with the mesh like
+/// the ratio of the highest to the lowest plate eigenvalue (≈ h⁻⁴): on the
+/// duke plates at 30 × 30 the tenth mode stalls near 1e-8, at 90 × 90 near
+/// 2e-7, above the default tolerance. Such a pair is converged: its
+/// eigenvalue error is second order in the residual (≈ 1e-13 relative). A
+/// residual that still improves, or one above [`STALL_ACCEPT`], is not.
+fn stalled(history: &mut Vec<f64>, worst: f64) -> bool {
+    history.push(worst);
+    let n = history.len();
+    if worst.is_nan() || worst > STALL_ACCEPT || n < 4 {
+        return false;
+    }
+    history[n - 4] < 2.0 * worst
+}
+
 /// [`Error::NoConvergence`] after `max_restarts` restarts,
 /// [`Error::Input`] (`"n_modes"`) if more modes are asked than exist.
 pub fn lowest_eigenpairs(
@@ -270,6 +294,8 @@ pub fn lowest_eigenpairs(
     // `h_done..` are stale (reset by a restart).
     let mut Hc = vec![0.0; max_vectors * max_vectors];
     let mut h_done = 0usize;
+    // Worst wanted residual at each restart (stall detection).
+    let mut worst_history: Vec<f64> = Vec::new();
 
     loop {
         // --- expand the basis with the candidate block P ---
@@ -393,6 +419,17 @@ pub fn lowest_eigenpairs(
         }
 
         if m + b > max_vectors || added == 0 {
+            // --- stalled at the attainable accuracy: accept ---
+            let worst = residuals.iter().cloned().fold(0.0, f64::max);
+            if n_ritz == n_wanted && stalled(&mut worst_history, worst) {
+                return Ok(EigenSolution {
+                    lambda,
+                    vectors,
+                    residuals,
+                    operator_applications: applications,
+                    restarts,
+                });
+            }
             // --- thick restart from the best Ritz vectors ---
             if restarts >= params.max_restarts {
                 return Err(Error::NoConvergence {
@@ -478,4 +515,31 @@ pub fn dense_eigenvalues(
         .map_err(|e| Error::Numerical {
             what: format!("dense symmetric eigen-solve: {e:?}"),
         })
+}
+
+#[cfg(test)]
+mod stall_tests {
+    use super::*;
+
+    /// A residual that stops improving at an attainable level is accepted;
+    /// one that still halves every restart, or one above the acceptance
+    /// level, is not.
+    #[test]
+    fn stall_detection() {
+        let mut h = Vec::new();
+        assert!(![3e-7, 2.5e-7, 2.2e-7].iter().any(|&w| stalled(&mut h, w)));
+        assert!(stalled(&mut h, 2.0e-7));
+        let mut h = Vec::new();
+        assert!(
+            ![8e-6, 4e-6, 2e-6, 1e-6, 4e-7]
+                .iter()
+                .any(|&w| stalled(&mut h, w))
+        );
+        let mut h = Vec::new();
+        assert!(
+            ![3e-4, 3e-4, 3e-4, 3e-4, f64::NAN]
+                .iter()
+                .any(|&w| stalled(&mut h, w))
+        );
+    }
 }
