@@ -4,7 +4,8 @@
 //! line on stderr, exit code 2 for bad input, 1 for numerical failure).
 //!
 //! Verbs: [`case`] (`fw case`), [`modes`] (`fw modes`), [`sweep`]
-//! (`fw sweep`), [`aero`] (`fw aero`), [`study`] (`fw study`); shared
+//! (`fw sweep`), [`aero`] (`fw aero`), [`study`] (`fw study`), [`batch`]
+//! (`fw batch`, many cases in parallel, JSON lines); shared
 //! arguments and output helpers in [`common`].
 
 use std::process::ExitCode;
@@ -13,6 +14,7 @@ use clap::{Parser, Subcommand};
 use fw_core::Error;
 
 mod aero;
+mod batch;
 mod case;
 mod common;
 mod modes;
@@ -51,6 +53,10 @@ enum Command {
     /// One quantity against one parameter, in parallel over its values
     /// (the paper's Figs. 7-9, 12, 13, 15).
     Study(study::StudyCmd),
+    /// One verb over many case files (globs), in parallel over the cases:
+    /// one JSON line per case; exit code 0 all ok, 1 some numerical
+    /// failure, 2 some bad input.
+    Batch(batch::BatchCmd),
 }
 
 fn main() -> ExitCode {
@@ -64,7 +70,11 @@ fn main() -> ExitCode {
             .num_threads(n)
             .build_global();
     }
-    match run(cli.command) {
+    let command = match cli.command {
+        Command::Batch(c) => return c.main(),
+        other => other,
+    };
+    match run(command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
@@ -80,5 +90,6 @@ fn run(command: Command) -> Result<(), Error> {
         Command::Sweep(c) => c.run(),
         Command::Aero(c) => c.run(),
         Command::Study(c) => c.run(),
+        Command::Batch(_) => unreachable!("dispatched in main"),
     }
 }

@@ -72,6 +72,12 @@ impl ModesCmd {
     }
 }
 
+/// The report of `fw modes --json` (and of `fw batch --verb modes`):
+/// component and system natural frequencies of `case`.
+pub fn compute(case: &Case) -> Result<ModesReport, Error> {
+    Ok(pipeline::modes(case)?.2)
+}
+
 /// The human-readable report: component frequencies, then the system's.
 fn table(case: &Case, rep: &ModesReport) -> String {
     use std::fmt::Write as _;

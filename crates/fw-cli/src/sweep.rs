@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use fw_core::case::parse_grid;
+use fw_core::case::{Case, parse_grid};
 use fw_core::report::{InstabilityKind, SweepResult};
 use fw_core::{Error, pipeline};
 
@@ -34,12 +34,8 @@ pub struct SweepCmd {
 impl SweepCmd {
     pub fn run(self) -> Result<(), Error> {
         let case = self.input.load()?;
-        let speeds = match &self.speeds {
-            Some(s) => parse_grid("--speeds", s)?,
-            None => case.speeds(),
-        };
-        let bar = progress_bar(speeds.len() as u64, "sweep");
-        let res = pipeline::sweep(&case, &speeds, self.solve.solver, self.solve.scheme, &|n| {
+        let bar = progress_bar(speed_count(&case, self.speeds.as_deref())?, "sweep");
+        let res = compute(&case, self.speeds.as_deref(), &self.solve, &|n| {
             bar.inc(n as u64)
         })?;
         bar.finish_and_clear();
@@ -57,6 +53,33 @@ impl SweepCmd {
         print!("{}", table(&res));
         Ok(())
     }
+}
+
+/// The speed grid of `fw sweep --speeds START:STOP:STEP` [m/s], or the
+/// case's `flow.speeds` without it.
+fn speeds_of(case: &Case, speeds: Option<&str>) -> Result<Vec<f64>, Error> {
+    match speeds {
+        Some(s) => parse_grid("--speeds", s),
+        None => Ok(case.speeds()),
+    }
+}
+
+/// How many speeds the sweep visits (for the progress bar).
+fn speed_count(case: &Case, speeds: Option<&str>) -> Result<u64, Error> {
+    Ok(speeds_of(case, speeds)?.len() as u64)
+}
+
+/// The sweep of `fw sweep` (and of `fw batch --verb sweep`): `case` over
+/// `speeds` (START:STOP:STEP [m/s], default its `flow.speeds`) with the
+/// chosen solver; `progress` gets the number of speeds done.
+pub fn compute(
+    case: &Case,
+    speeds: Option<&str>,
+    solve: &SolveArgs,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<SweepResult, Error> {
+    let speeds = speeds_of(case, speeds)?;
+    pipeline::sweep(case, &speeds, solve.solver, solve.scheme, progress)
 }
 
 /// The human-readable sweep: one row per speed, damping [1/s] and frequency
