@@ -7,7 +7,8 @@
 #                   correlation): `#[ignore = "validation tier"]` in Rust,
 #                   `@pytest.mark.validation` in Python.
 # Creates its own virtualenv (.venv) and installs maturin, numpy, pytest and
-# matplotlib into it; builds the Python module with maturin into the same
+# matplotlib into it (and the studies extra: dask[distributed], pandas,
+# SALib, scipy); builds the Python module with maturin into the same
 # target directory as the tests (one optimised build of the dependencies).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,9 +32,12 @@ cargo bench --workspace --no-run --quiet
 echo "== Python package"
 .venv/bin/python -m pip install --quiet --upgrade pip
 .venv/bin/python -m pip install --quiet "maturin>=1.7,<2" "numpy>=1.26" "pytest>=8" "matplotlib>=3.8"
+# The studies extra (foldwing_rs.studies, pyproject.toml): pandas, SciPy, SALib, dask[distributed].
+.venv/bin/python -m pip install --quiet "dask[distributed]>=2024.8" "pandas>=2.1" "SALib>=1.5" "scipy>=1.11"
 VIRTUAL_ENV="$PWD/.venv" PATH="$PWD/.venv/bin:$PATH" .venv/bin/maturin develop --release --quiet
 echo "== Python tests, both tiers"
 MPLBACKEND=Agg .venv/bin/python -m pytest tests/python -q -m "validation or not validation"
 # The scipy comparison and the paper-studies timing (benches/*.py) are
 # benchmarks, run by hand; here only checked to compile.
-.venv/bin/python -m py_compile benches/compare_scipy.py benches/paper_studies.py
+.venv/bin/python -m py_compile benches/compare_scipy.py benches/paper_studies.py \
+  benches/studies_throughput.py

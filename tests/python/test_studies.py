@@ -95,13 +95,14 @@ def test_a_killed_worker_loses_and_duplicates_no_sample(local, cluster, tmp_path
 
     def kill_once(done, total):
         if done == 4 and not killed:
+            # The tasks the scheduler has on the victim when it dies.
+            killed.extend(cluster.processing(workers=[victim_addr])[victim_addr])
             os.kill(victim, signal.SIGKILL)
-            killed.append(victim)
 
     path = tmp_path / "killed.jsonl"
     s = study()
     df = s.run(cluster, results=path, progress=kill_once)
-    assert killed
+    assert killed, "the victim held tasks when it was killed"
     cluster.wait_for_workers(2, timeout=60)
     assert victim_addr not in cluster.scheduler_info()["workers"], "the worker died"
     pd.testing.assert_frame_equal(df, local)
@@ -209,11 +210,11 @@ def test_sobol_indices_rank_the_density_first():
     # U_f of a flutter boundary moves with the air density (dynamic pressure);
     # the hinge stiffness K_A over 0.15-0.21 N m/rad barely moves it (Fig. 9).
     params = [st.Uniform("flow.density", 1.0, 1.4), st.Uniform("B.hinge.stiffness", 0.15, 0.21)]
-    design = st.saltelli(params, 8, seed=3)
+    design = st.saltelli(params, 16, seed=3)
     df = study(design).run(max_workers=2)
     si = st.sobol_indices(params, df, seed=3)
     assert list(si.index) == ["flow.density", "B.hinge.stiffness"]
-    assert si.loc["flow.density", "ST"] > 0.8 > 0.2 > si.loc["B.hinge.stiffness", "ST"]
+    assert si.loc["flow.density", "ST"] > 0.8 and si.loc["B.hinge.stiffness", "ST"] < 0.05
     with pytest.raises(ValueError, match="not a Saltelli design"):
         st.sobol_indices(params, df.iloc[:-1])
 

@@ -15,6 +15,7 @@ import concurrent.futures as cf
 import hashlib
 import json
 import os
+import uuid
 import warnings
 from typing import Any, Callable, Mapping, Sequence
 
@@ -263,9 +264,12 @@ class Study:
     def _run_dask(self, client, todo, finish):
         from distributed import as_completed
 
+        # Keys unique per run: a result still held by the scheduler from an
+        # earlier run is never taken for this one.
+        token = uuid.uuid4().hex[:8]
         futures = {}
         for s in todo:
-            key = f"foldwing-sample-{self.fingerprint}-{_plain(s)}"
+            key = f"foldwing-sample-{self.fingerprint}-{token}-{_plain(s)}"
             futures[client.submit(run_sample, *self._args(s), key=key, pure=False)] = s
             self.executed += 1
         try:
