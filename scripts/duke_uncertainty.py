@@ -30,7 +30,7 @@ DOC = ROOT / "docs" / "uncertainty.md"
 MC_FILE = DATA / "duke_mc.jsonl"
 SOBOL_FILE = DATA / "duke_sobol.jsonl"
 MC_SAMPLES, MC_SEED = 256, 20260101
-SOBOL_N, SOBOL_SEED = 32, 20260102
+SOBOL_N, SOBOL_SEED = 64, 20260102
 SPEEDS = list(np.round(np.arange(5.0, 40.0 + 1e-9, 0.25), 10))  # duke.toml's flow.speeds
 FIXED = {"C.fold_angle": 0.0}  # θ_C = 0° (the duke nominal)
 
@@ -153,6 +153,16 @@ def render_markdown(mc_df, sob_df) -> str:
     corr = {
         p.label: float(np.corrcoef(mc_df[p.label].to_numpy(float), u)[0, 1]) for p in PARAMS
     }
+    if p_ge_18 == 0:
+        verdict = (
+            "No sample reaches the measured speed: within these ranges, neither one input "
+            "nor all of them together closes the gap, which lies outside them (a span or "
+            "planform further from the reconstruction, or the structural model itself: the "
+            "converged formulation of docs/flutter_validation.md moves the nominal to "
+            "9.04 m/s, the other way)."
+        )
+    else:
+        verdict = "Some samples reach the measured speed; the inputs above decide which."
     lines = [
         "# Uncertainty of the duke flutter speed",
         "",
@@ -211,15 +221,20 @@ def render_markdown(mc_df, sob_df) -> str:
         "",
         "## Sobol indices of U_f",
         "",
-        "| input | S1 | ± | ST | ± | correlation with U_f (Monte Carlo) |",
+        "| input | S1 | ± | ST | ± | Monte Carlo: correlation r with U_f (r²) |",
         "|---|---|---|---|---|---|",
     ]
     for name, r in ranked.iterrows():
         lines.append(
             f"| `{name}` | {_f(r.S1)} | {_f(r.S1_conf)} | {_f(r.ST)} | {_f(r.ST_conf)} | "
-            f"{corr[name]:+.2f} |"
+            f"{corr[name]:+.2f} ({corr[name] ** 2:.2f}) |"
         )
     lines += [
+        "",
+        "Sobol indices are shares of the variance of U_f; an estimate above 1 or below 0 "
+        "is sampling noise of the estimator, within its confidence width. The last column "
+        "is an independent check from the Monte Carlo samples: r² is the first-order "
+        "index of the best linear model of U_f in that input alone.",
         "",
         "![Sobol indices](uncertainty/duke_sobol.png)",
         "",
@@ -230,7 +245,9 @@ def render_markdown(mc_df, sob_df) -> str:
         f"{nominal} m/s; {100 * p_ge_18:.1f} % of the samples reach the measured 18 m/s. "
         f"The input that dominates the variance is `{top}` (total index "
         f"{_f(ranked.loc[top, 'ST'])} ± {_f(ranked.loc[top, 'ST_conf'])}), then `{second}` "
-        f"({_f(ranked.loc[second, 'ST'])} ± {_f(ranked.loc[second, 'ST_conf'])}).",
+        f"({_f(ranked.loc[second, 'ST'])} ± {_f(ranked.loc[second, 'ST_conf'])}); U_f "
+        f"{'falls' if corr[top] < 0 else 'rises'} as `{top}` grows (r = {corr[top]:+.2f} "
+        "over the Monte Carlo samples). " + verdict,
         "",
         "Read it with its limits: the ranges are judgement (the table says why), the "
         "inputs are taken as independent and uniform, the Saltelli estimate with "

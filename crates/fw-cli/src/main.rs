@@ -55,7 +55,7 @@ enum Command {
     Study(study::StudyCmd),
     /// One verb over many case files (globs), in parallel over the cases:
     /// one JSON line per case; exit code 0 all ok, 1 some numerical
-    /// failure, 2 some bad input.
+    /// failure, 2 some bad input (2 before 1).
     Batch(batch::BatchCmd),
 }
 
