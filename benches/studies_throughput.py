@@ -10,7 +10,7 @@ The samples are the full duke case (speeds 5-40 m/s by 0.25) at different
 hinge stiffnesses K_A. The overhead is the wall time of a task that
 receives the same payload (case TOML, overrides, speeds) and returns a
 result row without solving, measured through the same scheduler; it is
-compared with the mean single-thread time of one duke sweep. A benchmark,
+compared with the mean time of one duke sweep run alone. A benchmark,
 run by hand (scripts/test.sh only compiles it); docs/uncertainty.md quotes
 its figures.
 """
@@ -39,7 +39,8 @@ def main(n: int = 16) -> None:
     design = st.full_grid({"B.hinge.stiffness": list(np.linspace(0.10, 0.40, n))})
     study = st.Study(case, design)
 
-    # One sweep, single thread in this process (the unit of work).
+    # One sweep at a time in this process (the unit of work; the sweep's
+    # own rayon pool as in a study).
     times = []
     for k in range(3):
         t = time.perf_counter()
@@ -58,7 +59,7 @@ def main(n: int = 16) -> None:
         dashboard_address=None,
         silence_logs=logging.ERROR,
     ) as cluster, distributed.Client(cluster) as client:
-        client.run(lambda: __import__("foldwing_rs").Case.duke())  # import on the workers
+        client.run(lambda: __import__("foldwing_rs").__version__)  # import on the workers
         t = time.perf_counter()
         dist = study.run(client)
         t_dask = time.perf_counter() - t
@@ -72,7 +73,7 @@ def main(n: int = 16) -> None:
 
     same = local.equals(dist)
     print(f"samples: {n} duke sweeps (speeds 5-40 m/s by 0.25), results identical: {same}")
-    print(f"one duke sweep, 1 thread:           {t_sweep:8.3f} s")
+    print(f"one duke sweep, alone:              {t_sweep:8.3f} s")
     print(f"local, 2 threads:                   {n / t_local:8.3f} samples/s ({t_local:.2f} s)")
     print(f"LocalCluster, 2 worker processes:   {n / t_dask:8.3f} samples/s ({t_dask:.2f} s)")
     print(f"ratio cluster / local:              {t_local / t_dask:8.3f}")
