@@ -203,66 +203,101 @@ pub struct SamplePoints {
     pub ranges: Vec<Range<usize>>,
 }
 
-/// The largest lattice a case may ask for: the dense n × n blocks of the
-/// lattice map, the per-thread one-step maps and eigen workspaces come to
-/// about [`DENSE_COPIES`] n² doubles (n = wing + wake elements); more than
-/// this many bytes is refused before anything is allocated [B] (8 GiB).
+/// The most memory a lattice may need, refused before it is allocated
+/// [B] (8 GiB).
 pub const MAX_LATTICE_BYTES: f64 = 8.0 * 1024.0 * 1024.0 * 1024.0;
 
-/// Dense n × n matrices of doubles alive at once at the peak of a sweep
-/// (the estimate behind [`MAX_LATTICE_BYTES`]).
+/// Dense n × n matrices of doubles alive at once at the peak of a flutter
+/// sweep (n = wing + wake elements): A and B of the discrete system, the
+/// lattice map's products, the per-thread one-step maps and their eigen
+/// workspaces.
 pub const DENSE_COPIES: f64 = 6.0;
 
-/// Estimated peak memory of a lattice of `n_state` elements [B].
-pub fn estimated_bytes(n_state: f64) -> f64 {
+/// Dense M × n blocks (M wing elements) of the influence and load stage,
+/// which every lattice builds (the steady and frequency-domain solutions
+/// need no more).
+pub const INFLUENCE_COPIES: f64 = 4.0;
+
+/// Estimated memory of the lattice stage alone [B]: [`INFLUENCE_COPIES`]
+/// M × n doubles.
+pub fn influence_bytes(n_wing: f64, n_state: f64) -> f64 {
+    INFLUENCE_COPIES * 8.0 * n_wing * n_state
+}
+
+/// Estimated peak memory of a flutter sweep's discrete system [B]:
+/// [`DENSE_COPIES`] n × n doubles.
+pub fn dense_bytes(n_state: f64) -> f64 {
     DENSE_COPIES * 8.0 * n_state * n_state
 }
 
-/// Refuse a lattice whose estimated memory exceeds [`MAX_LATTICE_BYTES`],
-/// from the element counts alone (no allocation), naming the key that
-/// contributes most: a component's `strips` (strips finer than the
-/// elements are long), its `wake_panels`, or `lattice.panel_length`.
-fn check_size(geometry: &Geometry, spec: &LatticeSpec) -> Result<()> {
-    let dx = spec.panel_length;
-    let mut n_state = 0.0;
+/// Per component: wing and wake element counts and the keys they come
+/// from (a component's `strips` when its strips are narrower than the
+/// elements are long, else `lattice.panel_length` and its `wake_panels`).
+type Contribution = (f64, f64, String, String);
+
+/// The key that contributes most to a lattice's size.
+fn largest_key(parts: &[Contribution]) -> String {
     let mut largest = (0.0, String::from("lattice.panel_length"));
-    for (ci, comp) in geometry.components.iter().enumerate() {
-        let ns = spec.strips[ci] as f64;
-        // Wing elements: about the mean chord over Δx per strip (≥ 1).
-        let mean_chord = 0.5 * (comp.chord(0.0) + comp.chord(comp.span));
-        let per_strip = (mean_chord / dx).max(1.0);
-        let wing = ns * per_strip;
-        let wake = ns * spec.wake_panels[ci] as f64;
-        n_state += wing + wake;
-        // Strips narrower than the elements are long: the strip count is
-        // the cause of both counts.
-        let (wing_key, wake_key) = if comp.span / ns.max(1.0) < dx {
-            let k = format!("components[{ci}].strips");
-            (k.clone(), k)
-        } else {
-            (
-                String::from("lattice.panel_length"),
-                format!("components[{ci}].wake_panels"),
-            )
-        };
-        for (count, key) in [(wing, wing_key), (wake, wake_key)] {
+    for (wing, wake, wing_key, wake_key) in parts {
+        for (count, key) in [(*wing, wing_key), (*wake, wake_key)] {
             if count > largest.0 {
-                largest = (count, key);
+                largest = (count, key.clone());
             }
         }
     }
-    let bytes = estimated_bytes(n_state);
+    largest.1
+}
+
+/// `Ok` if `bytes` is within [`MAX_LATTICE_BYTES`], else an input error at
+/// the largest contributor of `parts`, with the estimate and the limit.
+fn within_limit(bytes: f64, n_state: f64, parts: &[Contribution], what: &str) -> Result<()> {
     if bytes <= MAX_LATTICE_BYTES {
         return Ok(());
     }
     Err(Error::input(
-        largest.1,
+        largest_key(parts),
         format!(
-            "the lattice would have about {n_state:.3e} elements, an estimated {:.3e} GiB against the limit of {:.0} GiB: coarsen it",
+            "the lattice would have about {n_state:.3e} elements and {what} an estimated {:.3e} GiB against the limit of {:.0} GiB: coarsen it",
             bytes / 1024f64.powi(3),
             MAX_LATTICE_BYTES / 1024f64.powi(3)
         ),
     ))
+}
+
+fn strip_keys(ci: usize, strips_finer: bool) -> (String, String) {
+    if strips_finer {
+        let k = format!("components[{ci}].strips");
+        (k.clone(), k)
+    } else {
+        (
+            String::from("lattice.panel_length"),
+            format!("components[{ci}].wake_panels"),
+        )
+    }
+}
+
+/// Refuse a lattice whose influence stage would exceed
+/// [`MAX_LATTICE_BYTES`], from the element counts alone (no allocation).
+fn check_size(geometry: &Geometry, spec: &LatticeSpec) -> Result<()> {
+    let dx = spec.panel_length;
+    let mut parts = Vec::with_capacity(geometry.components.len());
+    for (ci, comp) in geometry.components.iter().enumerate() {
+        let ns = spec.strips[ci] as f64;
+        // Wing elements: about the mean chord over Δx per strip (≥ 1).
+        let mean_chord = 0.5 * (comp.chord(0.0) + comp.chord(comp.span));
+        let wing = ns * (mean_chord / dx).max(1.0);
+        let wake = ns * spec.wake_panels[ci] as f64;
+        let (wing_key, wake_key) = strip_keys(ci, comp.span / ns.max(1.0) < dx);
+        parts.push((wing, wake, wing_key, wake_key));
+    }
+    let n_wing: f64 = parts.iter().map(|p| p.0).sum();
+    let n_state: f64 = parts.iter().map(|p| p.0 + p.1).sum();
+    within_limit(
+        influence_bytes(n_wing, n_state),
+        n_state,
+        &parts,
+        "its influence stage",
+    )
 }
 
 fn lerp(a: Vec3, b: Vec3, t: f64) -> Vec3 {
@@ -431,6 +466,26 @@ impl Lattice {
     /// The lattice of a validated case.
     pub fn from_case(case: &Case) -> Result<Lattice> {
         Lattice::new(&Geometry::from_case(case), &LatticeSpec::from_case(case)?)
+    }
+
+    /// Refuse a flutter sweep's dense discrete system (Eqs. 11–14 as n × n
+    /// matrices) beyond [`MAX_LATTICE_BYTES`] before it is allocated,
+    /// naming the key that contributes most.
+    pub fn check_dense_memory(&self) -> Result<()> {
+        let nc = self.component_wing.len();
+        let parts: Vec<Contribution> = (0..nc)
+            .map(|ci| {
+                let strips: Vec<&Strip> =
+                    self.strips.iter().filter(|s| s.component == ci).collect();
+                let wing = strips.iter().map(|s| s.n_wing as f64).sum();
+                let wake = strips.iter().map(|s| s.n_wake as f64).sum();
+                let finer = strips.first().is_some_and(|s| s.width < self.dx);
+                let (wk, ak) = strip_keys(ci, finer);
+                (wing, wake, wk, ak)
+            })
+            .collect();
+        let n = self.n_state() as f64;
+        within_limit(dense_bytes(n), n, &parts, "its flutter sweep")
     }
 
     /// M, the number of wing elements (= collocation points).

@@ -35,6 +35,7 @@ pub fn aero_basis(
     }
     let n = *offsets.last().unwrap();
     let aero = AeroModel::from_case(case)?;
+    aero.lattice.check_dense_memory()?;
     let identity = faer::Mat::<f64>::identity(n, n);
     let samples = sample_modes(&aero.lattice, component_modes, &offsets, &identity)?;
     let disc = aero.discrete_system(&samples)?;

@@ -1,0 +1,98 @@
+//! Regression tests of issue 16, sections 1–2, on the real binary: values
+//! outside the documented physical ranges (docs/case.md, "Physical
+//! ranges"), lattices too large for memory and runaway requests are bad
+//! input — exit code 2 and one line naming the key — never a silent answer,
+//! a panic, an allocation abort or a hang. Each case is a reproduction from
+//! the issue.
+
+use std::process::Command;
+
+/// Runs `fw args`; returns (exit code, stderr).
+fn fw(args: &[&str]) -> (i32, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_fw"))
+        .args(args)
+        .output()
+        .expect("the fw binary runs");
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+fn assert_bad_input(args: &[&str], key: &str) {
+    let (code, err) = fw(args);
+    assert_eq!(code, 2, "{args:?}: {err}");
+    assert_eq!(err.lines().count(), 1, "{args:?}: one line, got {err}");
+    assert!(
+        err.starts_with(&format!("error: {key}: ")),
+        "{args:?}: {err}"
+    );
+}
+
+#[test]
+fn silent_nonsense_is_refused() {
+    for (args, key) in [
+        (
+            &["modes", "--set", "materials.lucite.youngs_modulus=1e-300"][..],
+            "materials.lucite.youngs_modulus",
+        ),
+        (
+            &[
+                "sweep",
+                "--set",
+                "B.fold_angle=85",
+                "--set",
+                "C.fold_angle=-85",
+            ],
+            "components[2].fold_angle",
+        ),
+        (&["aero", "--alpha", "1e308"], "alpha"),
+        (&["aero", "--alpha", "90"], "alpha"),
+        (
+            &["sweep", "--set", "modes.damping_ratio=0.5"],
+            "modes.damping_ratio",
+        ),
+        (
+            &["sweep", "--set", "modes.damping_ratio=0.99"],
+            "modes.damping_ratio",
+        ),
+        (
+            &["sweep", "--set", "B.hinge.stiffness=1e300"],
+            "components[1].hinge.stiffness",
+        ),
+        (&["sweep", "--set", "flow.density=1e5"], "flow.density"),
+        (&["sweep", "--speeds", "0.001:1:0.1"], "flow.speeds"),
+    ] {
+        assert_bad_input(args, key);
+    }
+}
+
+#[test]
+fn oversized_and_runaway_requests_are_refused() {
+    for (args, key) in [
+        (
+            &["sweep", "--set", "B.wake_panels=100000"][..],
+            "components[1].wake_panels",
+        ),
+        (
+            &["sweep", "--set", "lattice.panel_length=1e-4"],
+            "lattice.panel_length",
+        ),
+        (&["sweep", "--set", "B.strips=1000"], "components[1].strips"),
+        (
+            &["sweep", "--set", "flow.speeds=[5.0,40.0,1e-9]"],
+            "flow.speeds",
+        ),
+        (
+            &["sweep", "--set", "modes.component_modes=500"],
+            "modes.component_modes",
+        ),
+        (
+            &["sweep", "--set", "A.support=free"],
+            "components[0].support",
+        ),
+        (&["--threads", "100000", "sweep"], "--threads"),
+    ] {
+        assert_bad_input(args, key);
+    }
+}
