@@ -1,7 +1,7 @@
 //! Tapered, swept cantilever plate: the planform and material of the Duke
 //! folding wing's component B (Tang & Dowell 2008; root chord 24.384 cm,
 //! tip chord 10.16 cm, span 17.78 cm, leading-edge sweep 38.66°, aluminium
-//! 0.254 mm, see /work/shared/design.md), clamped at its root: the first six
+//! 0.254 mm, see docs/duke.md), clamped at its root: the first six
 //! natural frequencies.
 //!
 //! Reference: NOT a published table. No trustworthy published table of

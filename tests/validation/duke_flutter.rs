@@ -215,7 +215,7 @@ fn generate() -> (String, Vec<f64>) {
          with 3-D hinge kinematics θ_C = 0° and 60° (the same 30° kink at B–C) also give nearly \
          the same flutter, as a rigid fold must. Both stay far below the \
          paper's measured 18–19.2 m/s: the duke geometry is a reconstruction (spans, sweeps and \
-         material constants are assumed, design.md §1), its converged f1 is about half the \
+         material constants are assumed, [duke.md](duke.md)), its converged f1 is about half the \
          vibration test's 4.75 Hz, and no input is tuned toward the paper (model updating to the \
          vibration test is a separate, declared procedure).\n",
         p0.speed, p0.frequency_hz, c0.speed, c0.frequency_hz

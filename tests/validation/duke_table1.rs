@@ -7,7 +7,7 @@
 //! below from the paper's Table 1, labelled "published". Everything else is
 //! computed from the embedded duke case (crates/fw-core/src/case/duke.toml,
 //! every input labelled quoted or assumed) — no input is adjusted to move a
-//! number (design.md §1).
+//! number (docs/duke.md).
 //!
 //! This test regenerates docs/validation.md (comparison tables, the model
 //! variant with the projected hinge constraint, component-mode truncation,
@@ -49,7 +49,7 @@ const TABLE1: [(f64, [f64; 6], [f64; 6]); 3] = [
     ),
 ];
 
-/// Assumed inputs (design.md §1) and the two quoted hinge stiffnesses, for
+/// Assumed inputs (docs/duke.md) and the two quoted hinge stiffnesses, for
 /// the sensitivity table: (key path, label).
 const PARAMETERS: [(&str, &str); 15] = [
     ("A.span", "l_A, span of A [assumed]"),
@@ -150,7 +150,7 @@ fn generate() -> (String, Vec<Vec<f64>>) {
          foldwing: the embedded `duke` case (`fw case`), 30 × 30 DKQ plates, 10 elastic modes per \
          component plus the 3 rigid-body modes of B and C (the paper's Sec. III.A), hinge \
          constraint Eq. (7) as printed, default `CouplingParams`. The spans, sweeps and material \
-         constants are assumptions (design.md §1, labelled in duke.toml); none was adjusted to \
+         constants are assumptions ([duke.md](duke.md), labelled in duke.toml); none was adjusted to \
          move a number."
     );
     let _ = writeln!(w);
@@ -369,7 +369,7 @@ describes it as dominated by C.\n\
 aluminium constants (ρ: −0.50 exactly, the whole moving mass is aluminium; E: +0.34). The \
 handbook E and ρ are uncertain by a few per cent at most, i.e. ≲ 2 % in frequency, and the \
 thicknesses and stiffnesses are quoted; the spans and sweeps are reconstructions from the \
-lattice counts (design.md §1), uncertain by far more. Closing a −28 % gap in f1 through the \
+lattice counts ([duke.md](duke.md)), uncertain by far more. Closing a −28 % gap in f1 through the \
 spans alone would need l_B and l_C some 15 % shorter together — we do not do so: those are \
 assumptions, and tuning them to Table 1 would hide the question. The fuselage (l_A, β0, \
 Lucite) hardly matters (|d ln f / d ln p| ≤ 0.11).\n\

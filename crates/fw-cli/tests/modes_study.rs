@@ -194,7 +194,7 @@ fn study_errors_are_one_line_with_exit_code_2() {
 }
 
 /// `fw study` (default quantity: flutter) prints the critical point per
-/// value; the JSON has design.md §3's keys and equals the library's study.
+/// value; the JSON has docs/json.md's keys and equals the library's study.
 #[test]
 fn study_flutter_json_matches_the_library() {
     let args = [

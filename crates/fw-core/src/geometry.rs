@@ -251,7 +251,7 @@ mod tests {
         // A's outboard LE: x = l_A tan β0 = 0.0762 * 0.8, y = l_A (Eq. 1).
         let t = 38.66f64.to_radians().tan();
         assert!(close(b.origin, [0.0762 * t, 0.0762, 0.0], 1e-12));
-        // The trailing edges are unswept: every TE at x = 0.3048 (design.md §1).
+        // The trailing edges are unswept: every TE at x = 0.3048 (docs/duke.md).
         for comp in [a, b, c] {
             let te = comp.to_global([comp.trailing_edge(comp.span), comp.span, 0.0]);
             assert!(

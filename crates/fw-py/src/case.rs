@@ -1,4 +1,4 @@
-//! `foldwing_rs.Case`: a validated case (design.md §4).
+//! `foldwing_rs.Case`: a validated case (docs/python.md).
 
 use std::path::PathBuf;
 

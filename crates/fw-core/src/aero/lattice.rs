@@ -8,7 +8,7 @@
 //!   n_s = round(c(η₀) / Δx)        (its inboard-edge chord over Δx, at least 1)
 //! ```
 //!
-//! chordwise wing elements (design.md §1: this reproduces the paper's
+//! chordwise wing elements (docs/duke.md: this reproduces the paper's
 //! 84 / 126 / 45 on the duke case) and `wake_panels` wake elements of
 //! streamwise length Δx behind its trailing edge, in the component's own
 //! plane. A wing element follows the true (swept, tapered) planform: its

@@ -10,7 +10,7 @@
 //! → serde (with the path of any failing key) → [`Case::validate`]. Every
 //! failure is an [`Error::Input`] naming the key path and the reason.
 //!
-//! Defaults of omitted sections and keys:
+//! Defaults of omitted sections and keys (docs/case.md documents every key):
 //!
 //! | key | default |
 //! |---|---|
@@ -42,11 +42,11 @@ use crate::coupling::{HingeKinematics, Synthesis};
 use crate::error::{Error, Result};
 use crate::structure::{PlateSpec, Support};
 
-/// The embedded reference case (design.md §1), every value labelled
+/// The embedded reference case (docs/duke.md), every value labelled
 /// `[paper]` or `[assumed]` with its reason.
 pub const DUKE_TOML: &str = include_str!("duke.toml");
 
-/// One configuration plus its analysis settings (design.md §2).
+/// One configuration plus its analysis settings (docs/case.md).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Case {

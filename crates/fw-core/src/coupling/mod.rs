@@ -14,7 +14,7 @@
 //! Components are placed as the rigid folded plates they are
 //! ([`crate::geometry`]): C hangs at B's own outboard leading edge, not at the
 //! paper's Eq. (2) x-offset `(l_A + l_B cos θ_B) tan β0`, which slides it
-//! along the projected span (design.md §1; 2.4 cm apart for the duke case
+//! along the projected span (docs/duke.md; 2.4 cm apart for the duke case
 //! at θ_B = 30°). The synthesis only needs the attachment points in each
 //! component's own frame, which both placements share; the global node
 //! positions of [`shapes`] follow the rigid-plate placement.

@@ -1,5 +1,5 @@
 //! Report stage: the result types behind the CLI's JSON and tables and the
-//! Python objects (design.md §3), gathered in one place. Plain serde data,
+//! Python objects (docs/json.md), gathered in one place. Plain serde data,
 //! no physics.
 //!
 //! - this module: `fw modes`, the modes study and `fw aero`;
@@ -136,7 +136,7 @@ pub struct ModesStudyReport {
     pub structure: StructureReport,
 }
 
-/// The `fw aero` result (design.md JSON keys `cl_alpha`, `cl`, `strips`,
+/// The `fw aero` result (docs/json.md keys `cl_alpha`, `cl`, `strips`,
 /// `gaf`).
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct AeroReport {

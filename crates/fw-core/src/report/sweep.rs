@@ -1,6 +1,6 @@
 //! Sweep and study results: the roots of every branch on the speed grid,
 //! flutter crossings, divergence and the critical point (the JSON of
-//! `fw sweep` and `fw study`, design.md §3).
+//! `fw sweep` and `fw study`, docs/json.md).
 
 use serde::{Deserialize, Serialize};
 
@@ -98,7 +98,7 @@ pub struct Critical {
     pub branches: Vec<usize>,
 }
 
-/// Result of a sweep (the JSON of `fw sweep`, design.md §3).
+/// Result of a sweep (the JSON of `fw sweep`, docs/json.md).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct SweepResult {
     /// The speed grid [m/s].
@@ -125,7 +125,7 @@ pub struct SweepResult {
 }
 
 /// Critical flutter (and divergence) against one parameter: the JSON of
-/// `fw study` (design.md §3).
+/// `fw study` (docs/json.md).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct FlutterStudy {
     /// The varied key path (`B.hinge.stiffness`, `C.fold_angle`, …).
