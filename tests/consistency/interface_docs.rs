@@ -204,7 +204,10 @@ fn every_json_key_of_modes_and_sweep_is_in_json_doc() {
     modes.convergence = Some(pipeline::convergence_report(&small, &[4], &[1]).unwrap());
     let modes = serde_json::to_value(&modes).unwrap();
     assert!(modes["system"]["frequencies_hz"].is_array(), "{modes}");
-    assert!(modes["convergence"]["runs"][0]["mesh_factor"] == 1, "{modes}");
+    assert!(
+        modes["convergence"]["runs"][0]["mesh_factor"] == 1,
+        "{modes}"
+    );
     assert_documented(&doc, "fw modes", &modes);
 
     let coarse = duke.with_overrides(&overrides(&COARSE_SWEEP)).unwrap();
