@@ -64,7 +64,7 @@ def test_aero_steady_and_gaf(duke):
 
 
 def test_aero_bad_input(duke):
-    with pytest.raises(ValueError, match="reduced-frequency"):
+    with pytest.raises(ValueError, match="reduced_frequenc"):
         fw.aero(duke, reduced_frequencies=np.array([-1.0]))
 
 
