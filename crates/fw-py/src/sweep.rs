@@ -204,10 +204,27 @@ impl PyStudyResult {
         self.values.clone().into_pyarray(py)
     }
 
-    /// Critical speed per value [m/s] (NaN: stable in the range), flutter studies.
+    /// Critical speed per value [m/s] (NaN: stable in the range), flutter
+    /// studies; where the system is already unstable at the first grid
+    /// speed this is that speed, an upper bound, with `critical_kind`
+    /// "unstable_below_range".
     #[getter]
     fn critical_speed<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         self.speed.clone().into_pyarray(py)
+    }
+
+    /// Kind of each critical point: "flutter", "divergence",
+    /// "unstable_below_range" (the first grid speed is already unstable),
+    /// or None (stable in the range, or a modes study).
+    #[getter]
+    fn critical_kind(&self) -> Vec<Option<String>> {
+        match self.report["critical"].as_array() {
+            Some(a) => a
+                .iter()
+                .map(|c| c["kind"].as_str().map(str::to_string))
+                .collect(),
+            None => vec![None; self.values.len()],
+        }
     }
 
     /// Critical frequency per value [Hz] (0 for divergence, NaN: stable).

@@ -171,7 +171,12 @@ class StudyResult:
     def values(self) -> npt.NDArray[np.float64]: ...
     @property
     def critical_speed(self) -> npt.NDArray[np.float64]:
-        """(n,) critical speed [m/s], NaN where stable over the speed grid."""
+        """(n,) critical speed [m/s], NaN where stable over the speed grid;
+        the first grid speed (an upper bound) where already unstable there
+        (``critical_kind`` "unstable_below_range")."""
+    @property
+    def critical_kind(self) -> list[str | None]:
+        """(n,) "flutter", "divergence", "unstable_below_range" or None."""
     @property
     def critical_frequency_hz(self) -> npt.NDArray[np.float64]:
         """(n,) critical frequency [Hz] (0 for divergence)."""
