@@ -35,6 +35,15 @@ pub enum Error {
         /// Which matrix, and where it failed.
         what: String,
     },
+    /// The time march blew up: a non-finite state, or a response beyond the
+    /// small-motion model's range, at simulated time `time`.
+    #[error("the time march diverged at t = {time:.6} s: {what}")]
+    Diverged {
+        /// Simulated time of the first offending step [s].
+        time: f64,
+        /// What exceeded which limit.
+        what: String,
+    },
     /// Any other numerical failure (non-finite result, eigen-solver failure).
     #[error("numerical failure: {what}")]
     Numerical {

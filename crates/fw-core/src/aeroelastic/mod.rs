@@ -12,6 +12,8 @@
 //! - [`structure`]: the structural model, its step blocks and roots;
 //! - [`state_space`]: Eq. (20) at one speed, as a pencil and as a one-step
 //!   map;
+//! - [`march`]: Eq. (19) stepped in time with an external generalized
+//!   force (the hinge nonlinearity), the same factors as the one-step map;
 //! - [`tracking`]: roots in continuous time, nearest-first branch
 //!   assignment;
 //! - [`crossings`]: flutter onsets/offsets and divergence on the tracked
@@ -32,6 +34,7 @@ pub mod continuation;
 pub mod crossings;
 pub mod dense;
 pub mod discretize;
+pub mod march;
 pub mod state_space;
 pub mod structure;
 pub mod tracking;
@@ -39,6 +42,7 @@ pub mod tracking;
 pub use continuation::FastOrder;
 pub use dense::{FullOrder, RootSource};
 pub use discretize::Scheme;
+pub use march::{March, MarchParams, ModalForce};
 pub use state_space::{Pencil, pencil, transition};
 pub use structure::{Structure, check_resolution, structural_roots};
 pub use tracking::{Roots, TrackParams};

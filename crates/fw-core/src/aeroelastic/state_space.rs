@@ -30,6 +30,93 @@ use crate::error::{Error, Result};
 use super::discretize::Scheme;
 use super::structure::{StructuralBlocks, Structure};
 
+/// The factors of one step of Eq. (19)–(20) at one airspeed, shared by the
+/// dense transition matrix ([`transition`]) and the time march
+/// ([`super::march`]): with `H = I − ρU G F₊ P` (2R × 2R),
+///
+/// ```text
+///   x⁺ = H⁻¹Φ x + W Γ + H⁻¹G f,   W = H⁻¹ ρU G F_g,   Γ⁺ = M_a Γ + P x⁺,
+/// ```
+///
+/// f an external generalized force on the modes held over the step (zero
+/// in Eq. 20; the hinge nonlinearity in the march).
+pub(crate) struct StepOperators {
+    /// `P = [P_v, U P_s]` (n × 2R): the lattice response to x⁺.
+    pub P: Mat<f64>,
+    /// H⁻¹Φ (2R × 2R).
+    pub HiPhi: Mat<f64>,
+    /// W = H⁻¹ ρU G F_g (2R × n).
+    pub W: Mat<f64>,
+    /// H⁻¹G (2R × R): the step response to a unit generalized force held
+    /// over the step [s, s²].
+    pub HiG: Mat<f64>,
+}
+
+impl StepOperators {
+    /// The step factors at airspeed `speed` [m/s] and air density
+    /// `density` [kg/m³].
+    pub fn new(
+        map: &LatticeMap,
+        structure: &Structure,
+        speed: f64,
+        density: f64,
+        scheme: Scheme,
+    ) -> Result<StepOperators> {
+        let n = map.n_gamma();
+        let R = map.n_modes();
+        if structure.omega.len() != R {
+            return Err(Error::input(
+                "modes.system_modes",
+                format!(
+                    "{} structural modes for an aero operator of {R}",
+                    structure.omega.len()
+                ),
+            ));
+        }
+        let dt = map.dt(speed);
+        let blocks = StructuralBlocks::new(structure, dt, density * speed, scheme);
+        // P = [P_v, U P_s] (n × 2R); F₊P = [FP_v, U FP_s] (R × 2R).
+        let P = Mat::<f64>::from_fn(n, 2 * R, |i, j| {
+            if j < R {
+                map.Pv[(i, j)]
+            } else {
+                speed * map.Ps[(i, j - R)]
+            }
+        });
+        let FP = Mat::<f64>::from_fn(R, 2 * R, |i, j| {
+            if j < R {
+                map.FPv[(i, j)]
+            } else {
+                speed * map.FPs[(i, j - R)]
+            }
+        });
+        // G (2R × R): row m (ν̇_m) = γ₀, row R + m (ν_m) = γ₁ of mode m.
+        let G = |row: usize, col: usize| blocks.g(row, col);
+        let Phi = &blocks.phi;
+        // H = I − (ρU G) F₊P.
+        let H = Mat::<f64>::from_fn(2 * R, 2 * R, |i, j| {
+            let (m, _) = if i < R { (i, 0) } else { (i - R, 1) };
+            f64::from(u8::from(i == j)) - G(i, m) * FP[(m, j)]
+        });
+        let lu = H.partial_piv_lu();
+        let mut HiPhi = Phi.clone();
+        lu.solve_in_place(HiPhi.as_mut());
+        // W = H⁻¹ (ρU G) Fg  (2R × n)
+        let mut W = Mat::<f64>::from_fn(2 * R, n, |i, j| {
+            let m = if i < R { i } else { i - R };
+            G(i, m) * map.Fg[(m, j)]
+        });
+        lu.solve_in_place(W.as_mut());
+        let unit = StructuralBlocks::new(structure, dt, 1.0, scheme);
+        let mut HiG = Mat::<f64>::from_fn(2 * R, R, |i, j| unit.g(i, j));
+        lu.solve_in_place(HiG.as_mut());
+        check_finite(&HiPhi, "the structural step (H singular?)")?;
+        check_finite(&W, "the structural step (H singular?)")?;
+        check_finite(&HiG, "the structural step (H singular?)")?;
+        Ok(StepOperators { P, HiPhi, W, HiG })
+    }
+}
+
 /// The one-step transition matrix S (n + 2R square) with `y⁺ = S y`,
 /// `y = (Γ, ν̇, ν)`, at airspeed `speed` [m/s] and air density
 /// `density` [kg/m³].
@@ -42,50 +129,8 @@ pub fn transition(
 ) -> Result<Mat<f64>> {
     let n = map.n_gamma();
     let R = map.n_modes();
-    if structure.omega.len() != R {
-        return Err(Error::input(
-            "modes.system_modes",
-            format!(
-                "{} structural modes for an aero operator of {R}",
-                structure.omega.len()
-            ),
-        ));
-    }
-    let blocks = StructuralBlocks::new(structure, map.dt(speed), density * speed, scheme);
-    // P = [P_v, U P_s] (n × 2R); F₊P = [FP_v, U FP_s] (R × 2R).
-    let P = Mat::<f64>::from_fn(n, 2 * R, |i, j| {
-        if j < R {
-            map.Pv[(i, j)]
-        } else {
-            speed * map.Ps[(i, j - R)]
-        }
-    });
-    let FP = Mat::<f64>::from_fn(R, 2 * R, |i, j| {
-        if j < R {
-            map.FPv[(i, j)]
-        } else {
-            speed * map.FPs[(i, j - R)]
-        }
-    });
-    // G (2R × R): row m (ν̇_m) = γ₀, row R + m (ν_m) = γ₁ of mode m.
-    let G = |row: usize, col: usize| blocks.g(row, col);
-    let Phi = &blocks.phi;
-    // H = I − (ρU G) F₊P.
-    let H = Mat::<f64>::from_fn(2 * R, 2 * R, |i, j| {
-        let (m, _) = if i < R { (i, 0) } else { (i - R, 1) };
-        f64::from(u8::from(i == j)) - G(i, m) * FP[(m, j)]
-    });
-    let lu = H.partial_piv_lu();
-    let mut HiPhi = Phi.clone();
-    lu.solve_in_place(HiPhi.as_mut());
-    // W = H⁻¹ (ρU G) Fg  (2R × n)
-    let mut W = Mat::<f64>::from_fn(2 * R, n, |i, j| {
-        let m = if i < R { i } else { i - R };
-        G(i, m) * map.Fg[(m, j)]
-    });
-    lu.solve_in_place(W.as_mut());
-    check_finite(&HiPhi, "the structural step (H singular?)")?;
-    check_finite(&W, "the structural step (H singular?)")?;
+    let StepOperators { P, HiPhi, W, .. } =
+        StepOperators::new(map, structure, speed, density, scheme)?;
     let mut S = Mat::<f64>::zeros(n + 2 * R, n + 2 * R);
     // Γ⁺ = (M_a + P W) Γ + P H⁻¹Φ x
     let PW = &P * &W;

@@ -20,7 +20,7 @@ pub struct Structure {
 
 /// The structural half of Eq. (19) for all R modes over one step, in the
 /// state `x = (ν̇, ν)` (2R): `x⁺ = Φ x + ρU G f`.
-pub(super) struct StructuralBlocks {
+pub(crate) struct StructuralBlocks {
     /// Φ (2R × 2R): mode m's 2 × 2 block on rows/columns (m, R + m).
     pub phi: Mat<f64>,
     /// ρU G (2R × R) by rows: row i has the single entry `(column m, value)`.

@@ -26,6 +26,7 @@
 //! | `modes.synthesis` | `"residual_flexibility"` (the converged basis; the paper: `"free_interface"`) |
 //! | `components[i].hinge.pad_width` | 0.01 m (an assumed hinge-leaf size; the paper: 0, points) |
 //! | `components[i].hinge.kinematics` | `"3d"` (full continuity; the paper's Eq. 7: `"vertical"`) |
+//! | `components[i].hinge.nonlinearity` | none: the linear spring ([`HingeNonlinearity`], time march only) |
 //! | `components[i].le_sweep` | 0° |
 //! | `components[i].mesh` | `[30, 30]` |
 //! | `components[i].support` | `clamped` for the first component; later ones are always `free` |
@@ -39,6 +40,9 @@ use serde::{Deserialize, Serialize};
 use crate::coupling::{HingeKinematics, Synthesis};
 use crate::error::{Error, Result};
 use crate::structure::{PlateSpec, Support};
+
+mod nonlinearity;
+pub use nonlinearity::{HingeLaw, HingeNonlinearity};
 
 /// The embedded reference case (design.md §1), every value labelled
 /// `[paper]` or `[assumed]` with its reason.
@@ -255,6 +259,11 @@ pub struct Hinge {
     /// continuity; default).
     #[serde(default)]
     pub kinematics: HingeKinematics,
+    /// Nonlinear spring law of every attachment point of this hinge, for
+    /// the time march only (`fw simulate`, `fw lco`); none: the linear
+    /// spring K. See [`HingeNonlinearity`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nonlinearity: Option<HingeNonlinearity>,
 }
 
 fn default_pad_width() -> f64 {
@@ -573,7 +582,11 @@ impl Case {
                 ));
             }
         }
-        validate_pads(&format!("{p}.hinge.pad_width"), h, hinge_chord, tol)
+        validate_pads(&format!("{p}.hinge.pad_width"), h, hinge_chord, tol)?;
+        match &h.nonlinearity {
+            Some(n) => n.validate(&format!("{p}.hinge.nonlinearity")),
+            None => Ok(()),
+        }
     }
 
     /// Δx [m]: `lattice.panel_length` or its default.

@@ -218,6 +218,15 @@ pub struct SystemModes {
     /// Π (N_ABC × n_system): system mode r is column r, mass-orthonormal
     /// (`Πᵀ Π = I`), `C Π = 0`; sign: the largest |entry| positive.
     pub Pi: Mat<f64>,
+    /// The rows g_j of Eq. (5), one per attachment point in chain order
+    /// (N_points × N_ABC): `g_j · q` is the relative (pad-averaged)
+    /// rotation about the hinge line at attachment j, outboard − inboard
+    /// [rad per unit q], the angle its spring K_j acts on.
+    pub hinge_rotation: Mat<f64>,
+    /// For each row of [`SystemModes::hinge_rotation`]: the index k of the
+    /// component whose `hinge` it belongs to and the attachment point j
+    /// (`components[k].hinge.points[j]`).
+    pub hinge_points: Vec<(usize, usize)>,
 }
 
 impl SystemModes {
@@ -331,6 +340,8 @@ pub fn synthesize(
     }
     let pads = interface_pads(geometry, components, params);
     let mut rows: Vec<Vec<f64>> = Vec::new();
+    let mut g_rows: Vec<Vec<f64>> = Vec::new();
+    let mut hinge_points = Vec::new();
     for (h, hp) in geometry.hinges.iter().zip(&pads) {
         let (ki, ko) = (h.inboard, h.outboard);
         let (th_i, th_o) = (
@@ -353,6 +364,13 @@ pub fn synthesize(
             // outboard − inboard (Eq. 5).
             let gi = at_i(&fi.rotation)?;
             let go = at_o(&fo.rotation)?;
+            let mut g_row = vec![0.0; n];
+            for (x, v) in g_row[oi..oi + gi.len()].iter_mut().zip(&gi) {
+                *x = -v;
+            }
+            g_row[oo..oo + go.len()].copy_from_slice(&go);
+            g_rows.push(g_row);
+            hinge_points.push((ko, j));
             let kj = h.stiffness;
             if kj != 0.0 {
                 let mut idx = Vec::with_capacity(gi.len() + go.len());
@@ -466,6 +484,8 @@ pub fn synthesize(
         omega,
         mechanism,
         Pi,
+        hinge_rotation: Mat::from_fn(g_rows.len(), n, |i, j| g_rows[i][j]),
+        hinge_points,
     })
 }
 
