@@ -20,3 +20,4 @@ mod split_plate;
 mod sweep_structural_limit;
 mod sweep_threads;
 mod three_d_kinematics;
+mod timedomain_linear_exactness;

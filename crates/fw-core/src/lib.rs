@@ -17,7 +17,10 @@
 //! 5. `aero` — the unsteady vortex lattice on the folded surface (Eqs. 11–18).
 //! 6. `aeroelastic` — the discrete-time state space (Eqs. 19–20), the
 //!    eigen-sweep over airspeed, flutter and divergence, parametric studies.
-//! 7. `report` — the result types behind the JSON, CSV and Python shapes.
+//! 7. `timedomain` — the coupled system marched in time (Eq. 19) with
+//!    nonlinear hinge springs: limit-cycle oscillations (`fw simulate`,
+//!    `fw lco`).
+//! 8. `report` — the result types behind the JSON, CSV and Python shapes.
 //!
 //! # Parallelism
 //! fw-core's parallelism is rayon's, over what is independent: components,
@@ -39,5 +42,6 @@ mod keyword;
 pub mod pipeline;
 pub mod report;
 pub mod structure;
+pub mod timedomain;
 
 pub use error::{Error, Result};

@@ -345,9 +345,16 @@ mod tests {
         let (map, structure) = small_lattice();
         let (speed, rho) = (7.0, 1.2);
         let S = transition(&map, &structure, speed, rho, Scheme::Exact).unwrap();
-        let mut march =
-            March::new(&map, &structure, speed, rho, Scheme::Exact, None, MarchParams::default())
-                .unwrap();
+        let mut march = March::new(
+            &map,
+            &structure,
+            speed,
+            rho,
+            Scheme::Exact,
+            None,
+            MarchParams::default(),
+        )
+        .unwrap();
         let (n, R) = (march.n_gamma(), march.n_modes());
         let gamma: Vec<f64> = (0..n).map(|i| ((i * 7 % 11) as f64 - 5.0) * 1e-3).collect();
         let nudot: Vec<f64> = (0..R).map(|m| 0.1 * (m as f64 + 1.0)).collect();
@@ -425,16 +432,27 @@ mod tests {
         }
         assert!(errors[0] < 1e-5, "error {:e}", errors[0]);
         let ratio = errors[0] / errors[1];
-        assert!(ratio > 3.5, "halving Δt: error ratio {ratio} (at least second order)");
+        assert!(
+            ratio > 3.5,
+            "halving Δt: error ratio {ratio} (at least second order)"
+        );
     }
 
     #[test]
     fn bad_speed_is_an_input_error() {
         let (map, structure) = small_lattice();
         for u in [0.0, -1.0, f64::NAN] {
-            let e = March::new(&map, &structure, u, 1.2, Scheme::Exact, None, MarchParams::default())
-                .err()
-                .unwrap();
+            let e = March::new(
+                &map,
+                &structure,
+                u,
+                1.2,
+                Scheme::Exact,
+                None,
+                MarchParams::default(),
+            )
+            .err()
+            .unwrap();
             assert!(e.is_input(), "{e}");
         }
     }

@@ -40,7 +40,10 @@ fn structure() -> Structure {
 /// A small synthetic lattice map (12 vortices, 2 modes) and its structure
 /// (the time march's unit tests).
 pub(crate) fn small_lattice() -> (LatticeMap, Structure) {
-    (LatticeMap::new(&synthetic(12, 2, 0.7)).unwrap(), structure())
+    (
+        LatticeMap::new(&synthetic(12, 2, 0.7)).unwrap(),
+        structure(),
+    )
 }
 
 /// The one-step map S has exactly the eigenvalues of the Eq. (20) pencil.

@@ -125,7 +125,9 @@ impl HingeNonlinearity {
                 if gap_deg >= 90.0 {
                     return Err(Error::input(
                         key("gap_deg"),
-                        format!("a gap of {gap_deg} deg is beyond the small-rotation hinge model (< 90)"),
+                        format!(
+                            "a gap of {gap_deg} deg is beyond the small-rotation hinge model (< 90)"
+                        ),
                     ));
                 }
                 preload_deg

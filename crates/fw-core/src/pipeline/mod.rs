@@ -10,11 +10,14 @@
 //!   component modes of every plate the parameter does not change;
 //! - [`flutter`]: lattice in component-mode coordinates, the Eq. (20) model
 //!   of a configuration, the sweep ([`sweep`]), the flutter study
-//!   ([`study_flutter`]) and the exported pencil ([`state_space`]).
+//!   ([`study_flutter`]) and the exported pencil ([`state_space`]);
+//! - [`timedomain`]: the time model of a configuration, simulations and
+//!   the LCO diagram (`fw simulate`, `fw lco`).
 
 use rayon::prelude::*;
 
 pub mod flutter;
+pub mod timedomain;
 pub use flutter::{
     AeroBasis, FlutterModel, aero_basis, aero_report, flutter_model, state_space, study_flutter,
     sweep, sweep_model,

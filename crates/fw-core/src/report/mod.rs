@@ -3,7 +3,8 @@
 //! no physics.
 //!
 //! - this module: `fw modes`, the modes study and `fw aero`;
-//! - [`sweep`]: sweeps and flutter studies.
+//! - [`sweep`]: sweeps and flutter studies;
+//! - [`timedomain`]: the time march (`fw lco`).
 
 use serde::Serialize;
 
@@ -11,6 +12,7 @@ use crate::coupling::{HingeKinematics, Synthesis};
 use crate::structure::{ModeKind, Support};
 
 pub mod sweep;
+pub mod timedomain;
 
 use crate::aero::{GafMatrix, StripLoad};
 
@@ -18,6 +20,7 @@ pub use sweep::{
     Branch, Critical, CrossingKind, Divergence, FlutterPoint, FlutterStudy, InstabilityKind,
     SweepResult,
 };
+pub use timedomain::{LcoPoint, LcoReport};
 
 /// `fw modes`: component modes (and system modes once coupled).
 #[derive(Debug, Clone, PartialEq, Serialize)]
