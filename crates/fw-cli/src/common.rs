@@ -54,6 +54,18 @@ pub fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
     bar
 }
 
+/// A progress bar over lattice steps on stderr (hidden when stderr is
+/// not a terminal).
+pub fn step_bar(len: u64, what: &str) -> indicatif::ProgressBar {
+    let bar = progress_bar(len, what);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{msg} {bar:40} {pos}/{len} steps ({elapsed})")
+    {
+        bar.set_style(style);
+    }
+    bar
+}
+
 /// One JSON document on stdout.
 pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), Error> {
     let text = serde_json::to_string_pretty(value).map_err(|e| Error::Numerical {

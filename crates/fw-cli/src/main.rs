@@ -4,7 +4,8 @@
 //! line on stderr, exit code 2 for bad input, 1 for numerical failure).
 //!
 //! Verbs: [`case`] (`fw case`), [`modes`] (`fw modes`), [`sweep`]
-//! (`fw sweep`), [`aero`] (`fw aero`), [`study`] (`fw study`); shared
+//! (`fw sweep`), [`aero`] (`fw aero`), [`study`] (`fw study`),
+//! [`simulate`] (`fw simulate`), [`lco`] (`fw lco`); shared
 //! arguments and output helpers in [`common`].
 
 use std::process::ExitCode;
@@ -15,7 +16,9 @@ use fw_core::Error;
 mod aero;
 mod case;
 mod common;
+mod lco;
 mod modes;
+mod simulate;
 mod study;
 mod sweep;
 
@@ -51,6 +54,12 @@ enum Command {
     /// One quantity against one parameter, in parallel over its values
     /// (the paper's Figs. 7-9, 12, 13, 15).
     Study(study::StudyCmd),
+    /// Time simulation at one airspeed with the case's hinge laws
+    /// (freeplay, cubic, bilinear): sensor and hinge time series (Eq. 19).
+    Simulate(simulate::SimulateCmd),
+    /// Limit-cycle amplitude and frequency against airspeed, in parallel
+    /// over speeds (the paper's Figs. 19-21).
+    Lco(lco::LcoCmd),
 }
 
 fn main() -> ExitCode {
@@ -80,5 +89,7 @@ fn run(command: Command) -> Result<(), Error> {
         Command::Sweep(c) => c.run(),
         Command::Aero(c) => c.run(),
         Command::Study(c) => c.run(),
+        Command::Simulate(c) => c.run(),
+        Command::Lco(c) => c.run(),
     }
 }

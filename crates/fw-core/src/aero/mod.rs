@@ -117,6 +117,7 @@ use crate::case::Case;
 use crate::error::{Error, Result};
 use crate::geometry::Geometry;
 
+pub mod free_step;
 pub mod gaf;
 pub mod kernel;
 pub mod lattice;

@@ -12,20 +12,25 @@
 //! ```
 //!
 //! f̄ is the generalized force held over the step at its mid-step
-//! (trapezoidal) value, as Eq. (15) holds the aerodynamic load; it is found
-//! by fixed-point iteration from the predictor f̄ = f(ν) (a contraction:
-//! its factor is ≈ (Ω_h Δt)²/4 with Ω_h the hinge's own frequency scale).
+//! (trapezoidal) value, as Eq. (15) holds the aerodynamic load; x⁺ is
+//! found by Newton's method on the 2R structural unknowns from the
+//! predictor f̄ = f(ν) (a stiff hardening spring makes plain fixed-point
+//! iteration diverge).
 //! With f ≡ 0 one step is exactly `y⁺ = S y` (S of [`super::transition`],
 //! the same factors, to rounding), so the free response decays or grows at
 //! the sweep's roots `z = e^{λΔt}`.
 //!
+//! M_a Γ goes through the wake's delay line ([`FreeStep`], O(M n_wake)
+//! per step) when the operator comes from a lattice, densely otherwise.
 //! Memory is that of the operators (O(n²), built once per speed) and one
 //! state; nothing grows with the number of steps.
 
 use faer::linalg::matmul::matmul;
+use faer::linalg::solvers::Solve;
 use faer::{Accum, Mat, Par};
 
 use crate::aero::LatticeMap;
+use crate::aero::free_step::FreeStep;
 use crate::error::{Error, Result};
 
 use super::discretize::Scheme;
@@ -38,15 +43,17 @@ use super::structure::Structure;
 pub trait ModalForce: Sync {
     /// Write f(ν) into `f` (both of length R).
     fn force(&self, nu: &[f64], f: &mut [f64]);
+    /// Write the Jacobian ∂f_i/∂ν_j at ν into `jac` (R × R).
+    fn jacobian(&self, nu: &[f64], jac: &mut Mat<f64>);
 }
 
 /// Solver knobs of the march (tuning apart from physics).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MarchParams {
-    /// Fixed-point iterations of the mid-step force at most per step.
+    /// Newton iterations of the mid-step force at most per step.
     /// Default 50.
     pub max_corrections: usize,
-    /// The iteration stops when the change of x⁺ is at most this times
+    /// The iteration stops when the residual of x⁺ is at most this times
     /// `max(|x⁺|∞, |x|∞)` [-]. Default 1e-13.
     pub correction_tolerance: f64,
 }
@@ -64,6 +71,8 @@ impl Default for MarchParams {
 pub struct March<'a> {
     map: &'a LatticeMap,
     ops: StepOperators,
+    /// M_a Γ through the wake's delay line, when the operator has one.
+    free: Option<FreeStep>,
     force: Option<&'a dyn ModalForce>,
     params: MarchParams,
     dt: f64,
@@ -109,6 +118,7 @@ impl<'a> March<'a> {
         Ok(March {
             map,
             ops,
+            free: FreeStep::new(&map.operator)?,
             force,
             params,
             dt: map.dt(speed),
@@ -215,16 +225,20 @@ impl<'a> March<'a> {
     /// [`Error::NoConvergence`] if the mid-step force iteration does not
     /// settle within [`MarchParams::max_corrections`].
     pub fn step(&mut self) -> Result<()> {
+        // Γ_free = M_a Γ (through the wake's delay line when known).
+        match self.free.as_mut() {
+            Some(f) => f.apply(&self.gamma, &mut self.gamma_next),
+            None => matmul(
+                self.gamma_next.as_mut(),
+                Accum::Replace,
+                self.map.Ma.as_ref(),
+                self.gamma.as_ref(),
+                1.0,
+                Par::Seq,
+            ),
+        }
         let ops = &self.ops;
-        // Γ_free = M_a Γ; x_lin = H⁻¹Φ x + W Γ.
-        matmul(
-            self.gamma_next.as_mut(),
-            Accum::Replace,
-            self.map.Ma.as_ref(),
-            self.gamma.as_ref(),
-            1.0,
-            Par::Seq,
-        );
+        // x_lin = H⁻¹Φ x + W Γ.
         matmul(
             self.x_lin.as_mut(),
             Accum::Replace,
@@ -271,60 +285,69 @@ impl<'a> March<'a> {
         Ok(())
     }
 
-    /// The mid-step force iteration: `x⁺ = x_lin + H⁻¹G ½(f(ν) + f(ν⁺))`.
+    /// The mid-step force: solve `r(x⁺) = x⁺ − x_lin − ½ H⁻¹G (f(ν) +
+    /// f(ν⁺)) = 0` by Newton's method from the predictor f̄ = f(ν), with
+    /// the Jacobian `I − ½ H⁻¹G ∂f/∂ν⁺` (2R × 2R).
     fn correct(&mut self, force: &dyn ModalForce) -> Result<()> {
         let R = self.n_modes();
         let scale = |x: &Mat<f64>| x.col_as_slice(0).iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let x_scale = scale(&self.x);
-        // Predictor: f̄ = f(ν).
+        // Predictor: x⁺ = x_lin + H⁻¹G f(ν).
         for m in 0..R {
             self.f_bar[(m, 0)] = self.f_now[m];
         }
+        matmul(
+            self.x_next.as_mut(),
+            Accum::Add,
+            self.ops.HiG.as_ref(),
+            self.f_bar.as_ref(),
+            1.0,
+            Par::Seq,
+        );
         let mut nu_next = vec![0.0; R];
+        let mut jac = Mat::<f64>::zeros(R, R);
         for _ in 0..self.params.max_corrections {
-            let mut trial = self.x_lin.clone();
-            matmul(
-                trial.as_mut(),
-                Accum::Add,
-                self.ops.HiG.as_ref(),
-                self.f_bar.as_ref(),
-                1.0,
-                Par::Seq,
-            );
-            let change = (0..2 * R)
-                .map(|i| (trial[(i, 0)] - self.x_next[(i, 0)]).abs())
-                .fold(0.0f64, f64::max);
-            self.x_next = trial;
             for m in 0..R {
                 nu_next[m] = self.x_next[(R + m, 0)];
             }
             force.force(&nu_next, &mut self.f_next);
-            let tol = self.params.correction_tolerance * scale(&self.x_next).max(x_scale);
             for m in 0..R {
                 self.f_bar[(m, 0)] = 0.5 * (self.f_now[m] + self.f_next[m]);
             }
-            if change <= tol || !change.is_finite() {
-                // One more update would move x⁺ by at most the change seen.
-                let mut last = self.x_lin.clone();
-                matmul(
-                    last.as_mut(),
-                    Accum::Add,
-                    self.ops.HiG.as_ref(),
-                    self.f_bar.as_ref(),
-                    1.0,
-                    Par::Seq,
-                );
-                let moved = (0..2 * R)
-                    .map(|i| (last[(i, 0)] - self.x_next[(i, 0)]).abs())
-                    .fold(0.0f64, f64::max);
-                if moved <= tol.max(change) {
-                    return Ok(());
-                }
+            // r = x⁺ − x_lin − H⁻¹G f̄.
+            let mut r = &self.x_next - &self.x_lin;
+            matmul(
+                r.as_mut(),
+                Accum::Add,
+                self.ops.HiG.as_ref(),
+                self.f_bar.as_ref(),
+                -1.0,
+                Par::Seq,
+            );
+            let tol = self.params.correction_tolerance * scale(&self.x_next).max(x_scale);
+            let res = scale(&r);
+            if !res.is_finite() {
+                break;
             }
+            if res <= tol {
+                return Ok(());
+            }
+            force.jacobian(&nu_next, &mut jac);
+            let HiGJ = &self.ops.HiG * &jac;
+            let J = Mat::<f64>::from_fn(2 * R, 2 * R, |i, j| {
+                let d = f64::from(u8::from(i == j));
+                if j >= R {
+                    d - 0.5 * HiGJ[(i, j - R)]
+                } else {
+                    d
+                }
+            });
+            let delta = J.partial_piv_lu().solve(&r);
+            self.x_next = &self.x_next - &delta;
         }
         Err(Error::NoConvergence {
             what: format!(
-                "mid-step hinge-force iteration of the time march at t = {:.6} s",
+                "mid-step hinge-force Newton iteration of the time march at t = {:.6} s",
                 self.time() + self.dt
             ),
             iterations: self.params.max_corrections,
@@ -388,6 +411,13 @@ mod tests {
         fn force(&self, nu: &[f64], f: &mut [f64]) {
             for (o, v) in f.iter_mut().zip(nu) {
                 *o = -self.0 * v;
+            }
+        }
+        fn jacobian(&self, _: &[f64], jac: &mut Mat<f64>) {
+            for i in 0..jac.nrows() {
+                for j in 0..jac.ncols() {
+                    jac[(i, j)] = if i == j { -self.0 } else { 0.0 };
+                }
             }
         }
     }

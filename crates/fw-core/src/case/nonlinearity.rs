@@ -188,6 +188,30 @@ impl HingeLaw {
     }
 }
 
+impl HingeLaw {
+    /// The tangent stiffness dM/dθ [N m/rad] at `theta` [rad] (the inner
+    /// value at a bilinear breakpoint).
+    pub fn tangent(&self, stiffness: f64, theta: f64) -> f64 {
+        match *self {
+            HingeLaw::Bilinear {
+                breakpoint,
+                inner_stiffness,
+                preload,
+            } => {
+                if (theta - preload).abs() <= breakpoint {
+                    inner_stiffness
+                } else {
+                    stiffness
+                }
+            }
+            HingeLaw::Cubic { k3, preload } => {
+                let phi = theta - preload;
+                stiffness + 3.0 * k3 * phi * phi
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -264,5 +288,54 @@ mod tests {
         .validate("p")
         .unwrap_err();
         assert!(e.to_string().starts_with("p.preload_deg:"), "{e}");
+    }
+}
+
+#[cfg(test)]
+mod case_tests {
+    use super::HingeNonlinearity;
+    use crate::case::Case;
+
+    fn with(value: &str) -> crate::Result<Case> {
+        Case::duke().with_overrides(&[("B.hinge.nonlinearity".into(), value.into())])
+    }
+
+    #[test]
+    fn a_law_round_trips_through_the_case_file() {
+        let c = with("{kind=\"bilinear\",breakpoint_deg=1.0,inner_stiffness=0.05,preload_deg=0.2}")
+            .unwrap();
+        let h = c.components[1].hinge.as_ref().unwrap();
+        assert!(matches!(
+            h.nonlinearity,
+            Some(HingeNonlinearity::Bilinear { preload_deg, .. }) if preload_deg == 0.2
+        ));
+        assert_eq!(Case::from_toml_str(&c.to_toml()).unwrap(), c);
+        assert!(
+            Case::duke().components[1]
+                .hinge
+                .as_ref()
+                .unwrap()
+                .nonlinearity
+                .is_none()
+        );
+    }
+
+    #[test]
+    fn bad_laws_name_their_key() {
+        for (v, key) in [
+            (
+                "{kind=\"cubic\",k3=1.0,gap_deg=2.0}",
+                "components[1].hinge.nonlinearity",
+            ),
+            ("{kind=\"spring\"}", "components[1].hinge.nonlinearity"),
+            ("{kind=\"freeplay\"}", "components[1].hinge.nonlinearity"),
+            (
+                "{kind=\"bilinear\",breakpoint_deg=1.0,inner_stiffness=-1.0}",
+                "components[1].hinge.nonlinearity.inner_stiffness",
+            ),
+        ] {
+            let e = with(v).unwrap_err();
+            assert!(e.is_input() && e.to_string().starts_with(key), "{v}: {e}");
+        }
     }
 }

@@ -234,13 +234,31 @@ pub fn simulation<'a>(
     Ok((sim, steps))
 }
 
-/// Keeps the analysed tail of one run: the first sensor's velocity and
-/// deflection, and the largest hinge rotation.
-struct TailSink {
-    start: usize,
-    velocity: Vec<f64>,
-    displacement: Vec<f64>,
-    hinge_peak: f64,
+/// Keeps the analysed tail of one run (the samples from step `start` on):
+/// the first sensor's velocity and deflection, and the largest hinge
+/// rotation. Memory: the tail of one channel pair.
+#[derive(Debug, Clone, Default)]
+pub struct TailSink {
+    /// First step kept.
+    pub start: usize,
+    /// The first sensor's velocity ẇ [m/s] per kept sample.
+    pub velocity: Vec<f64>,
+    /// The first sensor's deflection w [m] per kept sample.
+    pub displacement: Vec<f64>,
+    /// Largest |θ| over every attachment and kept sample [rad].
+    pub hinge_peak: f64,
+}
+
+impl TailSink {
+    /// A sink keeping the tail of a run of `steps` steps recorded every
+    /// `every` steps ([`tail_start`] of `params`).
+    pub fn for_run(steps: usize, every: usize, params: &LcoParams) -> TailSink {
+        let samples = steps / every.max(1) + 1;
+        TailSink {
+            start: tail_start(samples, params) * every.max(1),
+            ..TailSink::default()
+        }
+    }
 }
 
 impl Sink for TailSink {
@@ -319,12 +337,7 @@ pub fn lco_point(
 ) -> Result<LcoPoint> {
     let (mut sim, steps) = simulation(model, speed, duration, disturbances, scheme)?;
     let dt = sim.dt();
-    let mut sink = TailSink {
-        start: tail_start(steps + 1, params),
-        velocity: Vec::new(),
-        displacement: Vec::new(),
-        hinge_peak: 0.0,
-    };
+    let mut sink = TailSink::for_run(steps, 1, params);
     let run = sim.run(steps, 1, &mut sink, &|_| {});
     let (diverged_at, diverged_reason) = match run {
         Ok(()) => (None, None),

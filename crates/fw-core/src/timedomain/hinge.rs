@@ -78,6 +78,26 @@ impl ModalForce for HingeSet {
             }
         }
     }
+
+    /// `∂f/∂ν = −Dᵀ diag(M_j'(θ_j) − K_j) D`.
+    fn jacobian(&self, nu: &[f64], jac: &mut Mat<f64>) {
+        let R = nu.len();
+        jac.fill(0.0);
+        for j in 0..self.len() {
+            let Some(law) = &self.laws[j] else { continue };
+            let theta: f64 = (0..R).map(|m| self.rotation[(j, m)] * nu[m]).sum();
+            let k = self.stiffness[j];
+            let d = law.tangent(k, theta) - k;
+            if d == 0.0 {
+                continue;
+            }
+            for a in 0..R {
+                for b in 0..R {
+                    jac[(a, b)] -= self.rotation[(j, a)] * d * self.rotation[(j, b)];
+                }
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -94,7 +114,8 @@ mod tests {
     }
 
     /// No law: no force. A law: the force is minus the gradient of the
-    /// nonlinear part of the potential (central differences).
+    /// nonlinear part of the potential, its Jacobian the derivative of the
+    /// force (central differences).
     #[test]
     fn force_is_the_gradient_of_the_nonlinear_potential() {
         let nu = [0.3, -0.2, 0.5];
@@ -115,6 +136,25 @@ mod tests {
             let phi = th[0] - p;
             0.5 * k * phi * phi + 30.0 * phi.powi(4) / 4.0 - 0.5 * k * th[0] * th[0]
         };
+        let mut jac = Mat::<f64>::zeros(3, 3);
+        s.jacobian(&nu, &mut jac);
+        for m in 0..3 {
+            let h = 1e-6;
+            let (mut a, mut b) = (nu, nu);
+            a[m] += h;
+            b[m] -= h;
+            let (mut fa, mut fb) = ([0.0; 3], [0.0; 3]);
+            s.force(&a, &mut fa);
+            s.force(&b, &mut fb);
+            for i in 0..3 {
+                let fd = (fa[i] - fb[i]) / (2.0 * h);
+                assert!(
+                    (fd - jac[(i, m)]).abs() < 1e-7,
+                    "∂f{i}/∂ν{m}: {fd} vs {}",
+                    jac[(i, m)]
+                );
+            }
+        }
         for m in 0..3 {
             let h = 1e-6;
             let (mut a, mut b) = (nu, nu);

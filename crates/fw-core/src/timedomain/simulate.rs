@@ -160,6 +160,31 @@ pub fn steps_for(duration: f64, dt: f64) -> Result<usize> {
     Ok(steps as usize)
 }
 
+/// Check that a run of `steps` steps recorded every `every` steps fits in
+/// memory ([`MAX_STORED_SAMPLES`]); errors name `--duration`.
+pub fn check_stored(steps: usize, every: usize) -> Result<()> {
+    let samples = steps / every.max(1) + 1;
+    if samples > MAX_STORED_SAMPLES {
+        return Err(Error::input(
+            "--duration",
+            format!(
+                "{samples} samples ({steps} steps) to hold in memory, at most {MAX_STORED_SAMPLES}: stream them (--csv) or record fewer (--every)"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Two sinks fed the same samples.
+pub struct Tee<'s>(pub &'s mut dyn Sink, pub &'s mut dyn Sink);
+
+impl Sink for Tee<'_> {
+    fn record(&mut self, sample: &Sample) -> Result<()> {
+        self.0.record(sample)?;
+        self.1.record(sample)
+    }
+}
+
 /// A time simulation at one airspeed.
 pub struct Simulation<'a> {
     march: March<'a>,
