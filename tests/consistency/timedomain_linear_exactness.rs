@@ -49,8 +49,8 @@ fn sweep(case: &Case, speeds: &[f64]) -> SweepResult {
 fn identify(y: &[Vec<f64>]) -> c64 {
     let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
     for k in 0..y.len() - 2 {
-        for i in 0..y[k].len() {
-            let (u, v, w) = (y[k + 1][i], -y[k][i], y[k + 2][i]);
+        for ((a, b), c) in y[k].iter().zip(&y[k + 1]).zip(&y[k + 2]) {
+            let (u, v, w) = (*b, -a, *c);
             a11 += u * u;
             a12 += u * v;
             a22 += v * v;
@@ -65,10 +65,11 @@ fn identify(y: &[Vec<f64>]) -> c64 {
 }
 
 #[test]
+#[allow(non_snake_case)]
 fn free_response_decays_and_grows_at_the_sweep_roots() {
     let case = coarse_case();
     let model = timedomain::time_model(&case, &[]).unwrap();
-    let reference = sweep(&case, &SPEEDS);
+    let reference = sweep(&case, SPEEDS);
     let critical = reference.critical.as_ref().expect("a flutter speed").speed;
     eprintln!("coarse duke: critical {critical:.3} m/s");
     for (k, &speed) in reference.speeds.iter().enumerate().skip(1) {
@@ -139,7 +140,7 @@ fn free_response_decays_and_grows_at_the_sweep_roots() {
 fn impulse_response_decays_below_flutter_and_grows_above() {
     let case = coarse_case();
     let model = timedomain::time_model(&case, &[]).unwrap();
-    let critical = sweep(&case, &SPEEDS).critical.unwrap().speed;
+    let critical = sweep(&case, SPEEDS).critical.unwrap().speed;
     let dist = timedomain::disturbances(&model, &[]).unwrap();
     for (speed, expect) in [
         (0.8 * critical, Response::Stable),

@@ -307,8 +307,8 @@ impl<'a> March<'a> {
         let mut nu_next = vec![0.0; R];
         let mut jac = Mat::<f64>::zeros(R, R);
         for _ in 0..self.params.max_corrections {
-            for m in 0..R {
-                nu_next[m] = self.x_next[(R + m, 0)];
+            for (m, v) in nu_next.iter_mut().enumerate() {
+                *v = self.x_next[(R + m, 0)];
             }
             force.force(&nu_next, &mut self.f_next);
             for m in 0..R {
