@@ -20,8 +20,7 @@ use crate::timedomain::{
 
 /// The impulse of the default disturbance [N s], applied normal to the
 /// plate at the first sensor: 10⁻⁴ N s. An assumption of the interface
-/// (the paper states no disturbance): on the duke wing it starts hinge
-/// rotations of the order of a degree, the scale of a freeplay gap.
+/// (the paper states no disturbance); `--disturb` sets any other.
 pub const DEFAULT_IMPULSE: f64 = 1e-4;
 
 /// Everything a time simulation of one configuration needs, at any speed.
