@@ -5,7 +5,8 @@
 //!
 //! Verbs: [`case`] (`fw case`), [`modes`] (`fw modes`), [`sweep`]
 //! (`fw sweep`), [`aero`] (`fw aero`), [`study`] (`fw study`), [`batch`]
-//! (`fw batch`, many cases in parallel, JSON lines); shared
+//! (`fw batch`, many cases in parallel, JSON lines), [`simulate`]
+//! (`fw simulate`), [`lco`] (`fw lco`); shared
 //! arguments and output helpers in [`common`].
 
 use std::process::ExitCode;
@@ -17,7 +18,9 @@ mod aero;
 mod batch;
 mod case;
 mod common;
+mod lco;
 mod modes;
+mod simulate;
 mod study;
 mod sweep;
 
@@ -57,6 +60,12 @@ enum Command {
     /// one JSON line per case; exit code 0 all ok, 1 some numerical
     /// failure, 2 some bad input (2 before 1).
     Batch(batch::BatchCmd),
+    /// Time simulation at one airspeed with the case's hinge laws
+    /// (freeplay, cubic, bilinear): sensor and hinge time series (Eq. 19).
+    Simulate(simulate::SimulateCmd),
+    /// Limit-cycle amplitude and frequency against airspeed, in parallel
+    /// over speeds (the paper's Figs. 19-21).
+    Lco(lco::LcoCmd),
 }
 
 /// `--threads` beyond this many per core only adds overhead.
@@ -98,5 +107,7 @@ fn run(command: Command) -> Result<(), Error> {
         Command::Aero(c) => c.run(),
         Command::Study(c) => c.run(),
         Command::Batch(_) => unreachable!("dispatched in main"),
+        Command::Simulate(c) => c.run(),
+        Command::Lco(c) => c.run(),
     }
 }
