@@ -35,6 +35,17 @@ pub enum Error {
         /// Which matrix, and where it failed.
         what: String,
     },
+    /// A calibration (`fw calibrate`) whose every start failed to converge:
+    /// carries the best point found, never reported as a result.
+    #[error("calibration did not converge ({reason}); best point found: {} (cost {cost:.6e})", best.iter().map(|(k, v)| format!("{k} = {v}")).collect::<Vec<_>>().join(", "))]
+    CalibrationNoConvergence {
+        /// Why the best start stopped.
+        reason: String,
+        /// The best point found: (key path, value).
+        best: Vec<(String, f64)>,
+        /// Its cost, ½ Σ ln²(f / f̂).
+        cost: f64,
+    },
     /// Any other numerical failure (non-finite result, eigen-solver failure).
     #[error("numerical failure: {what}")]
     Numerical {

@@ -19,6 +19,10 @@
 //!    eigen-sweep over airspeed, flutter and divergence, parametric studies.
 //! 7. `report` — the result types behind the JSON, CSV and Python shapes.
 //!
+//! Beside the pipeline, [`calibrate`] fits free case inputs to measured
+//! natural frequencies (model updating, `fw calibrate`) by running the
+//! structure and coupling stages many times.
+//!
 //! # Parallelism
 //! fw-core's parallelism is rayon's, over what is independent: components,
 //! speeds of the dense sweep, values of a study, branch roots, influence
@@ -31,6 +35,7 @@
 
 pub mod aero;
 pub mod aeroelastic;
+pub mod calibrate;
 pub mod case;
 pub mod coupling;
 pub mod error;

@@ -3,13 +3,15 @@
 //! no physics.
 //!
 //! - this module: `fw modes`, the modes study and `fw aero`;
-//! - [`sweep`]: sweeps and flutter studies.
+//! - [`sweep`]: sweeps and flutter studies;
+//! - [`calibration`]: model updating (`fw calibrate`).
 
 use serde::Serialize;
 
 use crate::coupling::{HingeKinematics, Synthesis};
 use crate::structure::{ModeKind, Support};
 
+pub mod calibration;
 pub mod sweep;
 
 use crate::aero::{GafMatrix, StripLoad};

@@ -1,0 +1,263 @@
+//! Unit tests of the calibration: parsing, the synthetic round trip (three
+//! inputs recovered to 1e-4 from a 20 % offset start), the non-identifiable
+//! pair E, ρ flagged, bad input naming the key, the calibrated TOML.
+
+use super::*;
+use crate::report::calibration::CalibrationWarning;
+
+/// The duke case on 10 × 10 plate meshes (cheap; a consistency test of the
+/// fit, not of the structure).
+fn coarse_duke() -> Case {
+    Case::from_toml_str(&coarse_duke_toml()).unwrap()
+}
+
+fn coarse_duke_toml() -> String {
+    crate::case::DUKE_TOML.replace("mesh = [30, 30]", "mesh = [10, 10]")
+}
+
+fn data_from(case: &Case, configs: &[(&str, f64)], n: usize) -> MeasuredData {
+    let mut text = String::from("title = \"synthetic\"\nsource = \"the model itself\"\n");
+    for (name, theta) in configs {
+        let c = case
+            .with_overrides(&[("C.fold_angle".into(), format!("{theta}"))])
+            .unwrap();
+        let m = pipeline::component_modes(&c).unwrap();
+        let f = elastic_frequencies(&c, &m).unwrap();
+        let list: Vec<String> = f[..n].iter().map(|x| format!("{x:?}")).collect();
+        text.push_str(&format!(
+            "[[configurations]]\nname = \"{name}\"\nset = {{ \"C.fold_angle\" = {theta:?} }}\nfrequencies_hz = [{}]\n",
+            list.join(", ")
+        ));
+    }
+    MeasuredData::from_toml_str(&text).unwrap()
+}
+
+#[test]
+fn free_parameters_parse_and_reject_bad_forms() {
+    let f = FreeParameter::parse_list("B.span=0.1:0.3,C.span=0.05:0.2:0.1").unwrap();
+    assert_eq!(f.len(), 2);
+    assert_eq!((f[0].lower, f[0].upper, f[0].start), (0.1, 0.3, None));
+    assert_eq!(f[1].start, Some(0.1));
+    let e = FreeParameter::parse("B.span=0.1").unwrap_err();
+    assert!(e.is_input() && e.to_string().starts_with("B.span:"), "{e}");
+    assert!(
+        FreeParameter::parse("B.span=a:1")
+            .unwrap_err()
+            .to_string()
+            .contains("\"a\"")
+    );
+}
+
+#[test]
+fn value_at_reads_real_keys_and_names_the_bad_ones() {
+    let c = Case::duke();
+    assert_eq!(value_at(&c, "B.span").unwrap(), 0.1778);
+    assert_eq!(value_at(&c, "materials.aluminium.density").unwrap(), 2700.0);
+    assert_eq!(value_at(&c, "C.hinge.stiffness").unwrap(), 0.18);
+    for (path, why) in [
+        ("B.spam", "no such key"),
+        ("B.mesh[0]", "integer"),
+        ("B.material", "not a numeric"),
+        ("materials.steel.density", "no such key"),
+    ] {
+        let e = value_at(&c, path).unwrap_err();
+        assert!(
+            e.is_input() && e.to_string().starts_with(path) && e.to_string().contains(why),
+            "{e}"
+        );
+    }
+}
+
+#[test]
+fn bad_bounds_and_starts_are_input_errors_naming_the_key() {
+    let c = coarse_duke();
+    let data = data_from(&c, &[("a", 0.0)], 3);
+    let p = CalibrationParams::default();
+    for (free, why) in [
+        ("B.span=0.3:0.1", "must be below"),
+        ("B.span=0.2:0.3", "outside the open bounds"),
+        ("B.span=0.1:0.3:0.35", "outside the open bounds"),
+        ("B.span=-0.1:0.3", "lower bound"),
+        ("B.fold_anglex=0:1", "no such key"),
+    ] {
+        let f = FreeParameter::parse_list(free).unwrap();
+        let e = calibrate(&c, &data, &f, &p).unwrap_err();
+        assert!(e.is_input() && e.to_string().contains(why), "{free}: {e}");
+        assert!(e.to_string().starts_with(&f[0].path), "{e}");
+    }
+}
+
+/// Synthetic round trip (a consistency test): three inputs of the coarse
+/// duke case perturbed, its own frequencies at θ_C = 0° and 30° taken as
+/// "measured", the inputs recovered to 1e-4 relative from a start 20 %
+/// off each.
+#[test]
+fn synthetic_round_trip_recovers_three_inputs() {
+    let base = coarse_duke();
+    let truth = [
+        ("B.span", 0.16),
+        ("C.span", 0.165),
+        ("materials.aluminium.youngs_modulus", 72.0e9),
+    ];
+    let values: Vec<(String, toml::Value)> = truth
+        .iter()
+        .map(|(k, v)| (k.to_string(), toml::Value::Float(*v)))
+        .collect();
+    let true_case = base.with_values(&values).unwrap();
+    let data = data_from(&true_case, &[("0", 0.0), ("30", 30.0)], 5);
+    let free: Vec<FreeParameter> = truth
+        .iter()
+        .map(|(k, v)| FreeParameter {
+            path: k.to_string(),
+            lower: 0.6 * v,
+            upper: 1.5 * v,
+            start: Some(1.2 * v),
+        })
+        .collect();
+    let params = CalibrationParams {
+        global_samples: 0,
+        ..CalibrationParams::default()
+    };
+    let cal = calibrate(&base, &data, &free, &params).unwrap();
+    for ((k, v), p) in truth.iter().zip(&cal.report.parameters) {
+        let e = p.value / v - 1.0;
+        assert!(
+            e.abs() < 1e-4,
+            "{k}: fitted {} vs true {v} ({e:+.2e})",
+            p.value
+        );
+    }
+    assert_eq!(cal.report.rank, 3);
+    assert!(
+        cal.report.rms_log_residual < 1e-6,
+        "{}",
+        cal.report.rms_log_residual
+    );
+    assert!(cal.report.warnings.is_empty(), "{:?}", cal.report.warnings);
+    // The calibrated TOML keeps the duke labels and parses back to the case.
+    let text = calibrated_toml(&coarse_duke_toml(), &cal.case, &cal.report, "synthetic").unwrap();
+    assert_eq!(Case::from_toml_str(&text).unwrap(), cal.case);
+    let span = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("span = 0.15999"))
+        .unwrap();
+    assert!(
+        span.contains("[calibrated]") && span.contains("was 0.1778"),
+        "{span}"
+    );
+    assert!(text.contains("[paper] Sec. III: 2.38 mm"));
+}
+
+/// A single aluminium cantilever: every frequency scales as √(E/ρ), so E
+/// and ρ free together are one parameter: flagged rank 1 of 2, no standard
+/// errors.
+#[test]
+fn e_and_rho_together_are_flagged_non_identifiable() {
+    let case = Case::from_toml_str(
+        "[materials.al]\nyoungs_modulus = 69.0e9\npoisson_ratio = 0.33\ndensity = 2700.0\n\
+         [[components]]\nname = \"P\"\nmaterial = \"al\"\nthickness = 1.0e-3\nroot_chord = 0.1\n\
+         tip_chord = 0.1\nspan = 0.2\nmesh = [8, 8]\n",
+    )
+    .unwrap();
+    let m = pipeline::component_modes(&case).unwrap();
+    let f = elastic_frequencies(&case, &m).unwrap();
+    let text = format!(
+        "[[configurations]]\nname = \"plate\"\nfrequencies_hz = [{}, {}, {}, {}]\n",
+        f[0] * 1.01,
+        f[1] * 1.01,
+        f[2] * 1.01,
+        f[3] * 1.01
+    );
+    let data = MeasuredData::from_toml_str(&text).unwrap();
+    let free = FreeParameter::parse_list(
+        "materials.al.youngs_modulus=60e9:80e9,materials.al.density=2400:3000",
+    )
+    .unwrap();
+    let params = CalibrationParams {
+        global_samples: 0,
+        ..CalibrationParams::default()
+    };
+    let cal = calibrate(&case, &data, &free, &params).unwrap();
+    let r = &cal.report;
+    assert_eq!(r.rank, 1, "singular values {:?}", r.singular_values);
+    assert!(r.correlation.is_none());
+    assert!(r.parameters.iter().all(|p| p.standard_error.is_none()));
+    let w = r
+        .warnings
+        .iter()
+        .find_map(|w| match w {
+            CalibrationWarning::RankDeficient {
+                rank, direction, ..
+            } => Some((*rank, direction.clone())),
+            _ => None,
+        })
+        .expect("rank-deficiency warning");
+    assert_eq!(w.0, 1);
+    // The undetermined direction is E and ρ changing together (equal
+    // relative changes leave E/ρ fixed).
+    assert!(
+        (w.1[0].abs() - w.1[1].abs()).abs() < 1e-3 && w.1[0] * w.1[1] > 0.0,
+        "{:?}",
+        w.1
+    );
+    // The fit still matches E/ρ: every mode to 1e-6.
+    assert!(r.rms_log_residual < 1e-6, "{}", r.rms_log_residual);
+}
+
+#[test]
+fn no_convergence_is_an_error_with_the_best_point() {
+    let base = coarse_duke();
+    let data = data_from(&base, &[("0", 0.0)], 4);
+    let free = FreeParameter::parse_list("B.span=0.1:0.3:0.25,C.span=0.1:0.3:0.25").unwrap();
+    let params = CalibrationParams {
+        global_samples: 0,
+        patience: 1,
+        ..CalibrationParams::default()
+    };
+    let e = calibrate(&base, &data, &free, &params).unwrap_err();
+    match &e {
+        Error::CalibrationNoConvergence { best, cost, .. } => {
+            assert_eq!(best.len(), 2);
+            assert!(cost.is_finite());
+        }
+        other => panic!("expected no convergence, got {other}"),
+    }
+    assert!(e.to_string().contains("best point found: B.span = "), "{e}");
+}
+
+#[test]
+fn measured_file_errors_name_the_key() {
+    for (text, key) in [
+        (
+            "[[configurations]]\nname = \"a\"\nfrequencies_hz = [1.0, -2.0]\n",
+            "configurations[0].frequencies_hz[1]",
+        ),
+        (
+            "[[configurations]]\nname = \"a\"\n",
+            "configurations[0].frequencies_hz",
+        ),
+        (
+            "[[configurations]]\nname = \"a\"\nfrequencies_hz = [1.0]\nmodel_modes = [1, 2]\n",
+            "configurations[0].model_modes",
+        ),
+        (
+            "[[configurations]]\nname = \"a\"\nfrequencies_hz = [1.0]\nfoo = 1\n",
+            "configurations[0].foo",
+        ),
+        ("configurations = []\n", "configurations"),
+        ("[[configurations]\n", "line 1"),
+    ] {
+        let e = MeasuredData::from_toml_str(text).unwrap_err();
+        assert!(
+            e.is_input() && e.to_string().starts_with(key),
+            "{text:?}: {e}"
+        );
+    }
+}
+
+#[test]
+fn halton_points_are_the_radical_inverse() {
+    assert_eq!(halton(1, 2), 0.5);
+    assert_eq!(halton(3, 2), 0.75);
+    assert!((halton(5, 3) - 7.0 / 9.0).abs() < 1e-15);
+}
