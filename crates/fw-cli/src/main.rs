@@ -4,7 +4,8 @@
 //! line on stderr, exit code 2 for bad input, 1 for numerical failure).
 //!
 //! Verbs: [`case`] (`fw case`), [`modes`] (`fw modes`), [`sweep`]
-//! (`fw sweep`), [`aero`] (`fw aero`), [`study`] (`fw study`); shared
+//! (`fw sweep`), [`aero`] (`fw aero`), [`study`] (`fw study`), [`calibrate`]
+//! (`fw calibrate`); shared
 //! arguments and output helpers in [`common`].
 
 use std::process::ExitCode;
@@ -13,6 +14,7 @@ use clap::{Parser, Subcommand};
 use fw_core::Error;
 
 mod aero;
+mod calibrate;
 mod case;
 mod common;
 mod modes;
@@ -51,6 +53,9 @@ enum Command {
     /// One quantity against one parameter, in parallel over its values
     /// (the paper's Figs. 7-9, 12, 13, 15).
     Study(study::StudyCmd),
+    /// Fit free case inputs to measured natural frequencies (model
+    /// updating), then write the calibrated case.
+    Calibrate(calibrate::CalibrateCmd),
 }
 
 fn main() -> ExitCode {
@@ -80,5 +85,6 @@ fn run(command: Command) -> Result<(), Error> {
         Command::Sweep(c) => c.run(),
         Command::Aero(c) => c.run(),
         Command::Study(c) => c.run(),
+        Command::Calibrate(c) => c.run(),
     }
 }

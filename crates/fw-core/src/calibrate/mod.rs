@@ -168,7 +168,8 @@ pub struct CalibrationParams {
     pub rank_tolerance: f64,
     /// Forward-difference step in the unbounded q [rad] (10⁻⁵).
     pub difference_step: f64,
-    /// Relative cost reduction and relative step tolerances of LM (10⁻¹⁰, 10⁻⁸).
+    /// Relative cost reduction and relative step tolerances of LM (10⁻⁷,
+    /// 10⁻⁷: far below the scatter of any vibration test).
     pub ftol: f64,
     /// See `ftol`.
     pub xtol: f64,
@@ -184,8 +185,8 @@ impl Default for CalibrationParams {
             pairing_rounds: 4,
             rank_tolerance: 1e-3,
             difference_step: 1e-5,
-            ftol: 1e-10,
-            xtol: 1e-8,
+            ftol: 1e-7,
+            xtol: 1e-7,
         }
     }
 }
