@@ -17,6 +17,7 @@
 //!   ```text
 //!   FW_BLESS=1 cargo test --release -p fw-tests --test validation duke_correlation -- --include-ignored
 //!   ```
+//!   (`FW_BLESS=render` re-renders the document from the stored JSON only.)
 //! - otherwise (CI, seconds): the stored fitted values are put back into
 //!   each formulation's case and the model frequencies of all three
 //!   configurations recomputed and checked against the stored residual
@@ -170,7 +171,11 @@ fn study() -> Vec<Run> {
         let bad = poor(&r.calibration);
         runs.push(r);
         if bad {
-            runs.push(run(form, "alternative (effective hinge stiffness)", ALTERNATIVE));
+            runs.push(run(
+                form,
+                "alternative (effective hinge stiffness)",
+                ALTERNATIVE,
+            ));
         }
     }
     runs
@@ -182,7 +187,10 @@ fn pct(x: f64) -> String {
 
 fn critical(c: &Option<Critical>) -> String {
     match c {
-        Some(c) => format!("{:.2} m/s, {:.2} Hz ({:?})", c.speed, c.frequency_hz, c.kind),
+        Some(c) => format!(
+            "{:.2} m/s, {:.2} Hz ({:?})",
+            c.speed, c.frequency_hz, c.kind
+        ),
         None => "none in 5–40 m/s".into(),
     }
 }
@@ -276,7 +284,11 @@ fn render(runs: &[Run]) -> String {
                 format!(
                     "cost {:.3e} ({}{})",
                     s.cost,
-                    if s.converged { "converged" } else { "not converged" },
+                    if s.converged {
+                        "converged"
+                    } else {
+                        "not converged"
+                    },
                     if s.termination.is_empty() {
                         String::new()
                     } else {
@@ -285,10 +297,18 @@ fn render(runs: &[Run]) -> String {
                 )
             })
             .collect();
-        let _ = writeln!(w, "Starts (reconstruction first, then Halton points): {}.", starts.join("; "));
+        let _ = writeln!(
+            w,
+            "Starts (reconstruction first, then Halton points): {}.",
+            starts.join("; ")
+        );
         if let Some(corr) = &c.correlation {
             let _ = writeln!(w, "\nCorrelation of the estimates:\n");
-            let names: Vec<String> = c.parameters.iter().map(|p| format!("`{}`", p.path)).collect();
+            let names: Vec<String> = c
+                .parameters
+                .iter()
+                .map(|p| format!("`{}`", p.path))
+                .collect();
             let _ = writeln!(w, "| | {} |", names.join(" | "));
             let _ = writeln!(w, "|---{}|", "|---".repeat(names.len()));
             for (i, row) in corr.iter().enumerate() {
@@ -319,7 +339,11 @@ fn render(runs: &[Run]) -> String {
             }
         }
         let rms = |k: usize| {
-            let v: Vec<f64> = r.prediction[k].modes.iter().map(|m| m.log_residual).collect();
+            let v: Vec<f64> = r.prediction[k]
+                .modes
+                .iter()
+                .map(|m| m.log_residual)
+                .collect();
             (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
         };
         let _ = writeln!(
@@ -375,10 +399,19 @@ fn duke_correlation_is_current() {
         return;
     }
     let runs: Vec<Run> = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    if std::env::var("FW_BLESS").as_deref() == Ok("render") {
+        // Re-render the document from the stored JSON (after editing READING).
+        std::fs::write(&doc, render(&runs)).unwrap();
+        return;
+    }
     // Cheap re-check: the stored fitted values reproduce the stored tables.
     for r in &runs {
         let now = compare(&calibrated(r), &data(), &CalibrationParams::default()).unwrap();
-        for (a, b) in now.iter().flat_map(|c| &c.modes).zip(r.prediction.iter().flat_map(|c| &c.modes)) {
+        for (a, b) in now
+            .iter()
+            .flat_map(|c| &c.modes)
+            .zip(r.prediction.iter().flat_map(|c| &c.modes))
+        {
             assert!(
                 (a.model_hz / b.model_hz - 1.0).abs() < 1e-9 && a.model_mode == b.model_mode,
                 "{} {}: model {} Hz (#{}) now, {} Hz (#{}) stored: re-bless",

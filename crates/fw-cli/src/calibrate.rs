@@ -49,8 +49,8 @@ pub struct CalibrateCmd {
 impl CalibrateCmd {
     pub fn run(self) -> Result<(), Error> {
         let case = self.input.load()?;
-        let data = MeasuredData::from_path(&self.measured)?
-            .select("--use", &self.use_configurations)?;
+        let data =
+            MeasuredData::from_path(&self.measured)?.select("--use", &self.use_configurations)?;
         let free = self
             .free
             .iter()
@@ -120,7 +120,11 @@ fn table(r: &CalibrationReport) -> String {
         r.evaluations
     ));
     for c in &r.residuals {
-        s.push_str(&format!("\nconfiguration {} ({})\n", c.name, c.set.join(", ")));
+        s.push_str(&format!(
+            "\nconfiguration {} ({})\n",
+            c.name,
+            c.set.join(", ")
+        ));
         s.push_str("  measured [Hz]   model [Hz]   model mode   error\n");
         for m in &c.modes {
             s.push_str(&format!(

@@ -36,7 +36,9 @@ pub fn to_py(e: fw_core::Error) -> PyErr {
     let msg = e.to_string();
     match e {
         E::Input { .. } => PyValueError::new_err(msg),
-        E::NoConvergence { .. } => NoConvergenceError::new_err(msg),
+        E::NoConvergence { .. } | E::CalibrationNoConvergence { .. } => {
+            NoConvergenceError::new_err(msg)
+        }
         E::Singular { .. } => SingularSystemError::new_err(msg),
         _ => NumericalError::new_err(msg),
     }

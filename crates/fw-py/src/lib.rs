@@ -6,6 +6,7 @@
 use pyo3::prelude::*;
 
 mod aero;
+mod calibrate;
 mod case;
 mod convert;
 mod errors;
@@ -30,6 +31,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::state_space, m)?)?;
     m.add_class::<sweep::PyStudyResult>()?;
     m.add_function(wrap_pyfunction!(sweep::study, m)?)?;
+    m.add_class::<calibrate::PyCalibrationResult>()?;
+    m.add_function(wrap_pyfunction!(calibrate::calibrate, m)?)?;
     m.add("SolverError", py.get_type::<errors::SolverError>())?;
     m.add(
         "NoConvergenceError",

@@ -139,12 +139,12 @@ impl FreeParameter {
     }
 
     /// p = l + (u − l) (1 + sin q) / 2 (MINUIT's bound transform).
-    fn from_unbounded(&self, q: f64) -> f64 {
+    fn bounded(&self, q: f64) -> f64 {
         self.lower + 0.5 * (self.upper - self.lower) * (1.0 + q.sin())
     }
 
     /// q = asin(2t − 1), t = (p − l) / (u − l) ∈ (0, 1).
-    fn to_unbounded(&self, p: f64) -> f64 {
+    fn unbounded(&self, p: f64) -> f64 {
         let t = (p - self.lower) / (self.upper - self.lower);
         (2.0 * t - 1.0).clamp(-1.0, 1.0).asin()
     }
@@ -168,8 +168,11 @@ pub struct CalibrationParams {
     pub rank_tolerance: f64,
     /// Forward-difference step in the unbounded q [rad] (10⁻⁵).
     pub difference_step: f64,
-    /// Relative cost reduction and relative step tolerances of LM (10⁻⁷,
-    /// 10⁻⁷: far below the scatter of any vibration test).
+    /// Relative cost reduction and relative step tolerances of LM (10⁻⁶,
+    /// 10⁻⁶: far below the scatter of any vibration test; a parameter
+    /// that ends on a bound converges only linearly through the bound
+    /// transform, and tighter tolerances spend hundreds of evaluations
+    /// creeping onto it).
     pub ftol: f64,
     /// See `ftol`.
     pub xtol: f64,
@@ -185,8 +188,8 @@ impl Default for CalibrationParams {
             pairing_rounds: 4,
             rank_tolerance: 1e-3,
             difference_step: 1e-5,
-            ftol: 1e-7,
-            xtol: 1e-7,
+            ftol: 1e-6,
+            xtol: 1e-6,
         }
     }
 }
@@ -399,7 +402,7 @@ impl<'a> Model<'a> {
         self.free
             .iter()
             .zip(q)
-            .map(|(f, &x)| f.from_unbounded(x))
+            .map(|(f, &x)| f.bounded(x))
             .collect()
     }
 
@@ -658,7 +661,7 @@ pub fn calibrate(
     let q_start: Vec<f64> = free
         .iter()
         .zip(&starts)
-        .map(|(f, &s)| f.to_unbounded(s))
+        .map(|(f, &s)| f.unbounded(s))
         .collect();
     let samples: Vec<(f64, Vec<f64>)> = (1..=params.global_samples)
         .into_par_iter()
@@ -673,7 +676,7 @@ pub fn calibrate(
             let q: Vec<f64> = free
                 .iter()
                 .zip(&p)
-                .map(|(f, &x)| f.to_unbounded(x))
+                .map(|(f, &x)| f.unbounded(x))
                 .collect();
             Some((cost_of(&model.residuals(&fr, &pairing)), q))
         })

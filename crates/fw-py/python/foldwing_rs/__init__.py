@@ -16,6 +16,8 @@ Quick start::
 
 from ._core import (  # noqa: F401
     AeroResult,
+    CalibrationResult,
+    calibrate,
     Lattice,
     SystemModes,
     aero,
@@ -40,6 +42,8 @@ from ._core import (  # noqa: F401
 
 __all__ = [
     "AeroResult",
+    "CalibrationResult",
+    "calibrate",
     "Lattice",
     "SystemModes",
     "aero",

@@ -2,7 +2,7 @@
 degrees at this interface; frequencies in Hz)."""
 
 from os import PathLike
-from typing import Any
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -248,3 +248,37 @@ class Lattice:
 
 def lattice(case: Case) -> Lattice:
     """The vortex lattice of ``case``."""
+
+class CalibrationResult:
+    """Result of :func:`calibrate` (docs/calibration.md)."""
+
+    @property
+    def paths(self) -> list[str]:
+        """Key paths of the free parameters, in order."""
+    @property
+    def values(self) -> npt.NDArray[np.float64]:
+        """(n,) fitted values, in each key's unit."""
+    @property
+    def standard_errors(self) -> list[float | None]:
+        """Standard errors; None where not determined (rank deficient, m <= n)."""
+    @property
+    def rms_log_residual(self) -> float: ...
+    @property
+    def rank(self) -> int: ...
+    @property
+    def case(self) -> Case:
+        """The calibrated case."""
+    def to_toml(self, source: str | None = None, label: str | None = None) -> str:
+        """The calibrated case as TOML, fitted values labelled ``[calibrated]``."""
+    def to_dict(self) -> dict[str, Any]:
+        """The same document as ``fw calibrate --json``."""
+
+def calibrate(
+    case: Case,
+    measured: str | PathLike[str],
+    free: Mapping[str, tuple[float, float] | tuple[float, float, float]],
+    configurations: Sequence[str] | None = None,
+    samples: int = 8,
+    patience: int = 30,
+) -> CalibrationResult:
+    """Fit free case keys (``{"B.span": (0.09, 0.27)}``) to a measured-data file."""

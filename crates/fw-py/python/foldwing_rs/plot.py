@@ -255,3 +255,31 @@ def system_mode(modes: Any, mode: int = 0, *, scale: float | None = None, title:
         scale=scale,
         title=title or f"system mode {mode + 1}: {f:.2f} Hz",
     )
+
+
+def calibration(result: Any, *, title: str | None = None):
+    """Model against measured natural frequencies [Hz] of a calibration
+    (:func:`foldwing_rs.calibrate` or ``fw calibrate --json``), one marker
+    series per configuration, on log axes with the line of equality; each
+    point is labelled with its paired model mode."""
+    plt = _plt()
+    d = _as_dict(result)
+    fig, ax = plt.subplots(figsize=(6, 6))
+    lo, hi = np.inf, 0.0
+    for conf in d["residuals"]:
+        m = np.array([x["measured_hz"] for x in conf["modes"]], dtype=float)
+        f = np.array([x["model_hz"] for x in conf["modes"]], dtype=float)
+        ax.plot(m, f, "o", ms=6, label=conf["name"])
+        for x, y, r in zip(m, f, conf["modes"]):
+            ax.annotate(f"#{r['model_mode']}", (x, y), textcoords="offset points", xytext=(4, -10), fontsize=7)
+        lo, hi = min(lo, m.min(), f.min()), max(hi, m.max(), f.max())
+    ax.plot([0.8 * lo, 1.25 * hi], [0.8 * lo, 1.25 * hi], "k-", lw=0.8, label="model = measured")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("measured frequency [Hz]")
+    ax.set_ylabel("model frequency [Hz]")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    ax.set_title(title or f"calibration: RMS log residual {d['rms_log_residual']:.3f}", fontsize=11)
+    fig.tight_layout()
+    return fig
