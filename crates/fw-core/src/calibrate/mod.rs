@@ -673,11 +673,7 @@ pub fn calibrate(
                 .collect();
             let fr = model.frequencies(&p).ok()?;
             let pairing = model.pairing(&fr).ok()?;
-            let q: Vec<f64> = free
-                .iter()
-                .zip(&p)
-                .map(|(f, &x)| f.unbounded(x))
-                .collect();
+            let q: Vec<f64> = free.iter().zip(&p).map(|(f, &x)| f.unbounded(x)).collect();
             Some((cost_of(&model.residuals(&fr, &pairing)), q))
         })
         .collect();
