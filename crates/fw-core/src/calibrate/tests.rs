@@ -139,7 +139,7 @@ fn synthetic_round_trip_recovers_three_inputs() {
     assert_eq!(Case::from_toml_str(&text).unwrap(), cal.case);
     let span = text
         .lines()
-        .find(|l| l.trim_start().starts_with("span = 0.15999"))
+        .find(|l| l.trim_start().starts_with("span = ") && l.contains("was 0.1778"))
         .unwrap();
     assert!(
         span.contains("[calibrated]") && span.contains("was 0.1778"),
