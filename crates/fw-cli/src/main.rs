@@ -6,7 +6,7 @@
 //! Verbs: [`case`] (`fw case`), [`modes`] (`fw modes`), [`sweep`]
 //! (`fw sweep`), [`aero`] (`fw aero`), [`study`] (`fw study`), [`batch`]
 //! (`fw batch`, many cases in parallel, JSON lines), [`simulate`]
-//! (`fw simulate`), [`lco`] (`fw lco`); shared
+//! (`fw simulate`), [`lco`] (`fw lco`), [`calibrate`] (`fw calibrate`); shared
 //! arguments and output helpers in [`common`].
 
 use std::process::ExitCode;
@@ -16,6 +16,7 @@ use fw_core::Error;
 
 mod aero;
 mod batch;
+mod calibrate;
 mod case;
 mod common;
 mod lco;
@@ -66,6 +67,9 @@ enum Command {
     /// Limit-cycle amplitude and frequency against airspeed, in parallel
     /// over speeds (the paper's Figs. 19-21).
     Lco(lco::LcoCmd),
+    /// Fit free case inputs to measured natural frequencies (model
+    /// updating), then write the calibrated case.
+    Calibrate(calibrate::CalibrateCmd),
 }
 
 /// `--threads` beyond this many per core only adds overhead.
@@ -109,5 +113,6 @@ fn run(command: Command) -> Result<(), Error> {
         Command::Batch(_) => unreachable!("dispatched in main"),
         Command::Simulate(c) => c.run(),
         Command::Lco(c) => c.run(),
+        Command::Calibrate(c) => c.run(),
     }
 }

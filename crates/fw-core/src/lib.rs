@@ -22,6 +22,10 @@
 //!    `fw lco`).
 //! 8. `report` — the result types behind the JSON, CSV and Python shapes.
 //!
+//! Beside the pipeline, [`calibrate`] fits free case inputs to measured
+//! natural frequencies (model updating, `fw calibrate`) by running the
+//! structure and coupling stages many times.
+//!
 //! # Parallelism
 //! fw-core's parallelism is rayon's, over what is independent: components,
 //! speeds of the dense sweep, values of a study, branch roots, influence
@@ -34,6 +38,7 @@
 
 pub mod aero;
 pub mod aeroelastic;
+pub mod calibrate;
 pub mod case;
 pub mod coupling;
 pub mod error;

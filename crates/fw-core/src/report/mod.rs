@@ -5,12 +5,14 @@
 //! - this module: `fw modes`, the modes study and `fw aero`;
 //! - [`sweep`]: sweeps and flutter studies;
 //! - [`timedomain`]: the time march (`fw lco`).
+//! - [`calibration`]: model updating (`fw calibrate`).
 
 use serde::Serialize;
 
 use crate::coupling::{HingeKinematics, Synthesis};
 use crate::structure::{ModeKind, Support};
 
+pub mod calibration;
 pub mod sweep;
 pub mod timedomain;
 
