@@ -27,7 +27,9 @@ cargo clippy --workspace --all-targets --quiet -- -D warnings
 
 echo "== Rust tests, both tiers (release: the numerical validation is heavy)"
 cargo test --release --workspace --exclude fw-py -- --include-ignored
-cargo bench --workspace --no-run --quiet
+# The same package set as the tests (fw-py has no benches): the features
+# unify the same way, so the release artifacts are reused, not rebuilt.
+cargo bench --workspace --exclude fw-py --no-run --quiet
 
 echo "== Python package"
 .venv/bin/python -m pip install --quiet --upgrade pip

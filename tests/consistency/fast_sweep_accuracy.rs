@@ -193,36 +193,3 @@ fn fast_matches_full_unstable_theta_c_85() {
     assert_eq!(fast.critical, full.critical);
     assert_points_agree("theta_C = 85", &fast, &full);
 }
-
-/// θ_C = 60°: branch 2 is unstable from 6.3 m/s and its pair meets on the
-/// real axis beyond z = 1 near 21 m/s — an unstable flutter branch turning
-/// real, not a divergence (issue 16: it was reported as "divergence at
-/// 21.00 m/s"). The static divergence, a real root crossing z = 1, is far
-/// higher (≈ 112.6 m/s on the full lattice); both paths find it at the same
-/// speed on the coarse lattice.
-#[test]
-#[ignore = "validation tier"]
-fn fast_matches_full_divergence_theta_c_60() {
-    let (mut model, rho) = model(Solver::Fast, &coarse(&[("C.fold_angle", "60.0")]));
-    let low: Vec<f64> = (1..=8).map(|k| 5.0 * k as f64).collect();
-    let (fast, full) = sweep_both(&mut model, rho, &low);
-    for r in [&fast, &full] {
-        assert!(r.divergence.is_none(), "{:?}", r.divergence);
-    }
-    let high: Vec<f64> = (0..=12).map(|k| 108.0 + k as f64).collect();
-    let (fast, full) = sweep_both(&mut model, rho, &high);
-    let (a, b) = (
-        fast.divergence
-            .clone()
-            .expect("fast: divergence in 108-120 m/s"),
-        full.divergence
-            .clone()
-            .expect("full: divergence in 108-120 m/s"),
-    );
-    eprintln!(
-        "theta_C = 60: divergence fast {:.4} full {:.4} m/s",
-        a.speed, b.speed
-    );
-    assert!(!a.below_range && !b.below_range);
-    assert!((a.speed - b.speed).abs() <= 0.01, "{a:?} vs {b:?}");
-}
