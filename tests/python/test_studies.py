@@ -160,12 +160,17 @@ def test_a_results_file_of_another_study_is_refused(tmp_path):
 
 def test_failing_samples_are_recorded_and_the_study_goes_on():
     design = pd.DataFrame(
-        {"lattice.wake_relaxation": [0.99, 1.0, 0.99], "B.thickness": [2.54e-4, 2.54e-4, -1.0]}
+        {
+            # C meshed 400 x 1: its plate modes' Lanczos does not converge (a numerical failure)
+            "C.mesh[0]": [8, 400, 8],
+            "C.mesh[1]": [8, 1, 8],
+            "B.thickness": [2.54e-4, 2.54e-4, -1.0],
+        }
     )
     df = study(design).run()
     assert df.loc[0, "kind"] == "flutter"
-    assert df.loc[1, "kind"] == "error" and df.loc[1, "error_kind"] == "NumericalError"
-    assert "z = 1" in df.loc[1, "error"]
+    assert df.loc[1, "kind"] == "error" and df.loc[1, "error_kind"] == "NoConvergenceError"
+    assert "Lanczos" in df.loc[1, "error"]
     assert df.loc[2, "error_kind"] == "input" and "thickness" in df.loc[2, "error"]
     assert np.isnan(df.loc[1, "critical_speed"]) and np.isnan(df.loc[2, "critical_speed"])
     s = st.statistics(df)

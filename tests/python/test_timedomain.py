@@ -60,6 +60,7 @@ def test_simulate_returns_the_series(freeplay):
     assert set(d) >= {"title", "speed", "dt", "steps", "every", "time", "sensors", "hinges", "steady"}
     assert d["sensors"][0]["velocity_m_s"] == pytest.approx(r.velocity[0].tolist())
     assert r.response == d["steady"]["response"] == r.steady["response"]
+    assert d["provenance"] == freeplay.provenance
 
 
 def test_simulate_with_sensor_and_modal_disturbance(coarse):
@@ -81,6 +82,7 @@ def test_lco_reports_every_speed_and_a_blow_up_with_its_time(coarse):
     d = r.to_dict()
     assert [p["response"] for p in d["points"]] == r.response
     assert d["points"][1]["diverged_at"] == t[1]
+    assert d["provenance"] == coarse.provenance
 
 
 def test_simulate_divergence_is_a_solver_error_with_its_time(coarse):

@@ -12,7 +12,7 @@ use fw_core::pipeline::timedomain;
 use fw_core::report::LcoReport;
 use fw_core::timedomain::LcoParams;
 
-use crate::common::{CaseArgs, print_json, progress_bar};
+use crate::common::{CaseArgs, print_json_with, progress_bar};
 use crate::simulate::MarchArgs;
 
 /// `fw lco [CASE] --speeds START:STOP:STEP --duration T [--disturb …]
@@ -71,10 +71,11 @@ impl LcoCmd {
         if let Some(p) = &self.csv {
             write_csv(p, &rep)?;
         }
+        let provenance = self.input.provenance(&case);
         if self.json {
-            return print_json(&rep);
+            return print_json_with(&provenance, &rep);
         }
-        println!("{}", case.title);
+        println!("{}", provenance.heading());
         print!("{}", table(&rep));
         Ok(())
     }

@@ -15,7 +15,7 @@ use fw_core::timedomain::{
     DisturbanceSpec, History, LcoParams, Sample, SensorSpec, Sink, Tee, check_stored, steady,
 };
 
-use crate::common::{CaseArgs, print_json, step_bar};
+use crate::common::{CaseArgs, print_json_with, step_bar};
 
 /// Arguments shared by `fw simulate` and `fw lco`.
 #[derive(Args)]
@@ -213,9 +213,9 @@ impl SimulateCmd {
                 &history,
                 st,
             );
-            return print_json(&json);
+            return print_json_with(&self.input.provenance(&case), &json);
         }
-        println!("{}", case.title);
+        println!("{}", self.input.provenance(&case).heading());
         println!(
             "Time march at U = {} m/s: {steps} lattice steps of Δt = {:.4e} s ({} s){}",
             self.speed,

@@ -3,8 +3,8 @@
 //! the exit code (0 all ok, 1 some numerical failure, 2 some bad input,
 //! bad input first). The cases are the duke case on the coarse 2Δx lattice
 //! (tests/consistency/fast_sweep_accuracy.rs) over three speeds, to keep
-//! the test cheap; the numerical failure is a wake relaxation α = 1 (an
-//! undamped truncated wake puts a lattice pole at z = 1).
+//! the test cheap; the numerical failure is component C meshed 400 × 1,
+//! on which the shift-invert Lanczos of its plate modes does not converge.
 
 mod common;
 use common::fw;
@@ -24,7 +24,7 @@ fn lines(o: &Output) -> Vec<Value> {
 }
 
 /// A directory of case files: ok1/ok2 (duke), bad (negative thickness),
-/// num (α = 1).
+/// num (C meshed 400 × 1: no Lanczos convergence).
 fn cases(tag: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("fw-batch-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -38,8 +38,8 @@ fn cases(tag: &str) -> PathBuf {
     let bad = duke.replacen("thickness = 2.38e-3", "thickness = -2.38e-3", 1);
     assert_ne!(bad, duke);
     write("bad.toml", &bad);
-    let num = duke.replace("wake_relaxation = 0.99", "wake_relaxation = 1.0");
-    assert_ne!(num, duke);
+    let c = duke.rfind("mesh = [30, 30]").unwrap();
+    let num = format!("{}mesh = [400, 1]{}", &duke[..c], &duke[c + 15..]);
     write("num.toml", &num);
     dir
 }
@@ -100,8 +100,13 @@ fn bad_input_and_numerical_failure_are_recorded_and_bad_input_wins() {
     let l = lines(&o);
     let paths: Vec<&str> = l.iter().map(|x| x["path"].as_str().unwrap()).collect();
     assert_eq!(paths, refs, "one line per argument, in input order");
-    assert_eq!(l[0]["error"]["kind"], "numerical", "{}", l[0]);
-    assert!(l[0]["error"]["message"].as_str().unwrap().contains("z = 1"));
+    assert_eq!(l[0]["error"]["kind"], "no_convergence", "{}", l[0]);
+    assert!(
+        l[0]["error"]["message"]
+            .as_str()
+            .unwrap()
+            .contains("Lanczos")
+    );
     assert!(l[1]["result"]["critical"].is_object(), "{}", l[1]);
     assert_eq!(l[2]["error"]["kind"], "input");
     let msg = l[2]["error"]["message"].as_str().unwrap();

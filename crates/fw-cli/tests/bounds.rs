@@ -52,6 +52,16 @@ fn silent_nonsense_is_refused() {
             &["sweep", "--set", "modes.damping_ratio=0.5"],
             "modes.damping_ratio",
         ),
+        // α = 1: a lattice root at z = 1, no divergence test (issue 16 §3);
+        // refused by the stability analyses before any model is built.
+        (
+            &["sweep", "--set", "lattice.wake_relaxation=1"],
+            "lattice.wake_relaxation",
+        ),
+        (
+            &["study", "--vary", "lattice.wake_relaxation=0.98:1:0.02"],
+            "lattice.wake_relaxation",
+        ),
         (
             &["sweep", "--set", "modes.damping_ratio=0.99"],
             "modes.damping_ratio",

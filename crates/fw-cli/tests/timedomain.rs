@@ -82,6 +82,11 @@ fn simulate_streams_csv_and_json() {
     assert_eq!(d["sensors"][0]["name"], "B.tip_te");
     assert_eq!(d["sensors"][0]["velocity_m_s"].as_array().unwrap().len(), n);
     assert_eq!(d["hinges"].as_array().unwrap().len(), 8);
+    assert_eq!(
+        d["provenance"]["source"], "embedded:duke",
+        "{}",
+        d["provenance"]
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -90,6 +95,11 @@ fn lco_reports_every_speed_and_a_blow_up_with_its_time() {
     let o = fw(&["lco", "--speeds", "9:13:4", "--duration", "1.0", "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let d: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(
+        d["provenance"]["source"], "embedded:duke",
+        "{}",
+        d["provenance"]
+    );
     let p = d["points"].as_array().unwrap();
     assert_eq!(p.len(), 2);
     // Linear hinges: stable below the flutter speed (11.38 m/s on this

@@ -3,7 +3,7 @@
 
 use fw_core::aeroelastic::Scheme;
 use fw_core::pipeline::timedomain as td;
-use fw_core::report::{LcoReport, SimulationReport};
+use fw_core::report::{LcoReport, Provenance, SimulationReport, WithProvenance};
 use fw_core::timedomain::{DisturbanceSpec, LcoParams, SensorSpec, check_duration};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
@@ -60,6 +60,7 @@ fn rows<'py>(py: Python<'py>, series: &[&Vec<f64>], n: usize) -> Bound<'py, PyAr
 #[pyclass(name = "SimulationResult", module = "foldwing_rs", frozen)]
 pub struct PySimulationResult {
     inner: SimulationReport,
+    provenance: Provenance,
 }
 
 #[pymethods]
@@ -155,7 +156,13 @@ impl PySimulationResult {
 
     /// The same document as `fw simulate --json`.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_dict(py, &self.inner)
+        to_dict(
+            py,
+            &WithProvenance {
+                provenance: &self.provenance,
+                result: &self.inner,
+            },
+        )
     }
 
     fn __repr__(&self) -> String {
@@ -215,7 +222,10 @@ pub fn simulate(
         })
         .map_err(python_key)
         .py_err()?;
-    Ok(PySimulationResult { inner })
+    Ok(PySimulationResult {
+        inner,
+        provenance: case.provenance,
+    })
 }
 
 /// Result of :func:`lco`: the steady response at each speed (the paper's
@@ -223,6 +233,7 @@ pub fn simulate(
 #[pyclass(name = "LcoResult", module = "foldwing_rs", frozen)]
 pub struct PyLcoResult {
     inner: LcoReport,
+    provenance: Provenance,
 }
 
 impl PyLcoResult {
@@ -299,7 +310,13 @@ impl PyLcoResult {
 
     /// The same document as `fw lco --json`.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_dict(py, &self.inner)
+        to_dict(
+            py,
+            &WithProvenance {
+                provenance: &self.provenance,
+                result: &self.inner,
+            },
+        )
     }
 
     fn __repr__(&self) -> String {
@@ -357,5 +374,8 @@ pub fn lco(
         })
         .map_err(python_key)
         .py_err()?;
-    Ok(PyLcoResult { inner })
+    Ok(PyLcoResult {
+        inner,
+        provenance: case.provenance,
+    })
 }

@@ -51,6 +51,34 @@ pub fn aero_basis(
     })
 }
 
+/// The inputs a stability analysis (sweep, study, p-k) cannot take although
+/// the case file and the time march can, checked before any model is built:
+/// - a free chain (`components[0].support = "free"`): its rigid-body modes
+///   need flight dynamics the flutter model does not have;
+/// - `lattice.wake_relaxation` α = 1: the last wake element is then an
+///   undamped integrator (Kelvin's theorem holds exactly, which the time
+///   march may want), so the lattice has a root at z = 1, the steady
+///   aerodynamics G(1) is singular and the divergence test sign det T(1)
+///   (aeroelastic::condensed) has nothing to evaluate.
+pub fn check_stability_case(case: &Case) -> Result<()> {
+    if case.support(0) == crate::structure::Support::Free {
+        return Err(Error::input(
+            "components[0].support",
+            "a free chain's rigid-body modes (0 Hz) need flight dynamics (trim, gravity, inertia coupling) that the flutter model does not have: clamp the root (`fw modes` takes a free chain)",
+        ));
+    }
+    if case.lattice.wake_relaxation >= 1.0 {
+        return Err(Error::input(
+            "lattice.wake_relaxation",
+            format!(
+                "must be below 1 for a stability analysis, got {}: at α = 1 the last wake element never decays, the steady lattice (z = 1) is singular and divergence cannot be tested (α = 1 is for the time march: fw simulate, fw lco)",
+                case.lattice.wake_relaxation
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Everything a sweep needs for one configuration.
 pub struct FlutterModel {
     /// The truncated structural model (Eq. 10).
@@ -64,12 +92,7 @@ pub struct FlutterModel {
 /// The flutter model of a configuration from its system modes and the
 /// aerodynamic basis of its geometry (cheap: projections only).
 pub fn flutter_model(case: &Case, system: &SystemModes, basis: &AeroBasis) -> Result<FlutterModel> {
-    if case.support(0) == crate::structure::Support::Free {
-        return Err(Error::input(
-            "components[0].support",
-            "a free chain's rigid-body modes (0 Hz) need flight dynamics (trim, gravity, inertia coupling) that the flutter model does not have: clamp the root (`fw modes` takes a free chain)",
-        ));
-    }
+    check_stability_case(case)?;
     let R = case.modes.system_modes;
     let modal = system.truncated(R, case.modes.damping_ratio)?;
     if system.offsets != basis.offsets {
@@ -102,6 +125,7 @@ pub fn sweep(
     scheme: Scheme,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<SweepResult> {
+    check_stability_case(case)?;
     let comps = super::component_modes(case)?;
     let system = super::system_modes(case, &comps)?;
     let basis = aero_basis(case, &comps, solver)?;
@@ -172,6 +196,9 @@ pub fn study_flutter(
         .iter()
         .map(|&v| super::case_with_value(case, path, v))
         .collect::<Result<_>>()?;
+    for c in &cases {
+        check_stability_case(c)?;
+    }
     let base_modes = super::component_modes(case)?;
     // One aerodynamic basis per distinct geometry.
     let mut keys: Vec<String> = Vec::new();

@@ -96,6 +96,7 @@ pub fn sweep_pk(
     speeds: &[f64],
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<SweepResult> {
+    super::flutter::check_stability_case(case)?;
     let comps = super::component_modes(case)?;
     let system = super::system_modes(case, &comps)?;
     let basis = aero_basis(case, &comps, Solver::Fast)?;

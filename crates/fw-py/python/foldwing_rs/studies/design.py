@@ -177,16 +177,24 @@ Distribution = Uniform | Normal | TruncatedNormal
 
 def _lookup(table: Mapping[str, Any], path: str) -> Any:
     """The value at a key path of a case table (a component by name first:
-    ``B.hinge.stiffness``), or raise ``KeyError``."""
+    ``B.hinge.stiffness``; array elements by index: ``C.mesh[0]``), as the
+    case's own overrides read it, or raise ``KeyError``."""
     parts = path.split(".")
     comps = {c.get("name"): c for c in table.get("components", [])}
     node: Any = table
     if parts[0] in comps and parts[0] not in table:
         node, parts = comps[parts[0]], parts[1:]
     for p in parts:
-        if not isinstance(node, Mapping) or p not in node:
+        name, *indices = p.split("[")
+        if not isinstance(node, Mapping) or name not in node:
             raise KeyError(path)
-        node = node[p]
+        node = node[name]
+        for i in indices:
+            if not (i.endswith("]") and i[:-1].isdigit()):
+                raise KeyError(path)
+            if not isinstance(node, list) or int(i[:-1]) >= len(node):
+                raise KeyError(path)
+            node = node[int(i[:-1])]
     return node
 
 

@@ -137,13 +137,15 @@ class Study:
     # --- one sample ---------------------------------------------------------
 
     def sample_overrides(self, sample) -> dict[str, float]:
-        """The case overrides of one sample (every tied key gets the value)."""
-        row = self.design.loc[sample]
-        return {k: _plain(row[c]) for c, ks in self.keys.items() for k in ks}
+        """The case overrides of one sample (every tied key gets the value;
+        read cell by cell, so an integer column stays integer beside float
+        ones)."""
+        cell = self.design.at
+        return {k: _plain(cell[sample, c]) for c, ks in self.keys.items() for k in ks}
 
     def _record(self, sample, result: Mapping[str, Any]) -> dict[str, Any]:
-        row = self.design.loc[sample]
-        inputs = {c: _plain(row[c]) for c in self.design.columns}
+        cell = self.design.at
+        inputs = {c: _plain(cell[sample, c]) for c in self.design.columns}
         return {"sample": _plain(sample), "study": self.fingerprint, **inputs, **result}
 
     # --- the results file ---------------------------------------------------
