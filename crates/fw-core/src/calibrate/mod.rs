@@ -25,20 +25,33 @@
 //!   flagged). Unlike a logistic transform it does not flatten
 //!   asymptotically, so an iterate that reaches a bound can leave it again
 //!   (a logistic start 20 % off stalled at a bound in the synthetic round
-//!   trip; this one recovers the truth).
+//!   trip; this one recovers the truth). On the bound itself ∂p/∂q = 0 and
+//!   LM would creep onto it linearly, so between runs a parameter within
+//!   10⁻³ of the width of a bound where the cost grows inward is held on
+//!   the bound (an active set), and released when the cost falls inward
+//!   ([`hold_on_bounds`]).
 //! - **Optimiser:** `levenberg-marquardt` (MINPACK's trust-region LM on
-//!   nalgebra), Jacobian by forward differences in q, its columns in
-//!   parallel (rayon) and the configurations' syntheses of each evaluation
-//!   in parallel. The component bases come from a cache owned by the run
-//!   ([`crate::pipeline::ComponentModesCache`]), so a perturbation
-//!   recomputes only the plates it changes. argmin 0.11 was the
+//!   nalgebra). Jacobian by forward differences in q, its columns in
+//!   parallel (rayon), and the configurations' syntheses of each
+//!   evaluation in parallel. The component bases come from a cache owned
+//!   by the run ([`crate::pipeline::ComponentModesCache`]), so a
+//!   perturbation recomputes only the plates it changes, and a change of
+//!   Young's modulus or density alone rescales the cached basis exactly
+//!   instead of solving the plate again. Every start is first fitted with
+//!   secant Jacobians (Broyden's update after each accepted step, finite
+//!   differences again after n updates; one evaluation per iteration
+//!   instead of n + 1) to a screening tolerance; the best end point is
+//!   then polished with finite-difference Jacobians to `ftol`, `xtol`, and
+//!   that polish decides convergence. argmin 0.11 was the
 //!   alternative: it has Gauss–Newton (with a line search) but no damped /
 //!   trust-region LM and no bounds, and a rank-deficient JᵀJ (the very
 //!   case the warnings are for) stalls Gauss–Newton.
 //! - **Multi-start:** the local fit starts at the case's values (or given
 //!   starts), and from the best `extra_starts` of `global_samples` points of
 //!   the Halton sequence (bases 2, 3, 5, …) mapped into the bounds; the
-//!   lowest converged cost is reported, every start listed. Deterministic.
+//!   lowest converged cost is reported (after the polish), every start
+//!   listed. Deterministic up to the order in which parallel evaluations
+//!   fill the cache (a rescaled basis equals a solved one to ≈ 1e-12).
 //! - **Statistics** at the optimum p*: J = ∂r/∂p by central differences;
 //!   the scaled Jacobian J_s = J·diag(s), s_j = |p_j| (the bound width where
 //!   p_j = 0), i.e. ∂ ln f / ∂ ln p; its SVD J_s = U Σ Vᵀ gives the rank
@@ -177,6 +190,16 @@ pub struct CalibrationParams {
     pub ftol: f64,
     /// See `ftol`.
     pub xtol: f64,
+    /// Secant Jacobians (true): every start's fit takes Broyden updates
+    /// between finite-difference Jacobians (one evaluation per iteration
+    /// instead of n + 1), and the best end point is then polished by a fit
+    /// with finite-difference Jacobians only, whose convergence decides.
+    /// False: finite differences throughout.
+    pub secant: bool,
+    /// ftol and xtol of the secant fits (10⁻⁴): they only rank the starts'
+    /// minima (whose costs differ by factors on the duke data) and hand
+    /// the best to the polish, which converges to `ftol`, `xtol`.
+    pub screen_tolerance: f64,
 }
 
 impl Default for CalibrationParams {
@@ -191,6 +214,8 @@ impl Default for CalibrationParams {
             difference_step: 1e-5,
             ftol: 1e-6,
             xtol: 1e-6,
+            secant: true,
+            screen_tolerance: 1e-4,
         }
     }
 }
@@ -581,16 +606,51 @@ fn mode_mac(measured: &[(usize, f64)], model: &[f64]) -> f64 {
 struct Problem<'m, 'a> {
     model: &'m Model<'a>,
     pairing: Vec<Vec<usize>>,
+    /// Every parameter's q; the entries not in `active` stay as they are
+    /// (parameters held on a bound).
+    full: Vec<f64>,
+    /// The indices of the fitted parameters (the entries of `q`).
+    active: Vec<usize>,
     q: DVector<f64>,
     r: Option<DVector<f64>>,
     step: f64,
+    /// Secant (Broyden) updates between finite-difference Jacobians.
+    secant: bool,
+    /// The last Jacobian, where it was taken (q, r) and the secant updates
+    /// since the last finite-difference one.
+    last: RefCell<Option<LastJacobian>>,
     error: RefCell<Option<Error>>,
+}
+
+/// A Jacobian J at (q, r) and the secant updates it has had since its
+/// finite-difference evaluation.
+struct LastJacobian {
+    q: DVector<f64>,
+    r: DVector<f64>,
+    j: DMatrix<f64>,
+    updates: usize,
 }
 
 /// The residuals at q with a fixed pairing.
 fn residuals_at(model: &Model, pairing: &[Vec<usize>], q: &[f64]) -> Result<DVector<f64>> {
     let f = model.frequencies(&model.p_of(q))?;
     Ok(DVector::from_vec(model.residuals(&f, pairing)))
+}
+
+impl Problem<'_, '_> {
+    /// The whole q with the active entries from `qa`.
+    fn expand(&self, qa: &[f64]) -> Vec<f64> {
+        expand(&self.full, &self.active, qa)
+    }
+}
+
+/// `full` with the entries `active` replaced by `qa`.
+fn expand(full: &[f64], active: &[usize], qa: &[f64]) -> Vec<f64> {
+    let mut q = full.to_vec();
+    for (&j, &x) in active.iter().zip(qa) {
+        q[j] = x;
+    }
+    q
 }
 
 impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, '_> {
@@ -600,7 +660,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, '_> {
 
     fn set_params(&mut self, q: &DVector<f64>) {
         self.q.copy_from(q);
-        match residuals_at(self.model, &self.pairing, q.as_slice()) {
+        match residuals_at(self.model, &self.pairing, &self.expand(q.as_slice())) {
             Ok(r) => self.r = Some(r),
             Err(e) => {
                 self.r = None;
@@ -617,21 +677,54 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, '_> {
         self.r.clone()
     }
 
+    /// Forward differences in q, or, in a secant run, Broyden's rank-one
+    /// update of the last Jacobian J₀ at (q₀, r₀):
+    /// J = J₀ + (Δr − J₀ Δq) Δqᵀ / (Δqᵀ Δq), Δq = q − q₀, Δr = r − r₀
+    /// (Broyden 1965, "good" update), for at most n updates in a row, then
+    /// differences again.
     fn jacobian(&self) -> Option<DMatrix<f64>> {
         let r0 = self.r.as_ref()?;
         let n = self.q.len();
+        if self.secant {
+            let mut last = self.last.borrow_mut();
+            if let Some(l) = last.as_mut().filter(|l| l.updates < n) {
+                let dq = &self.q - &l.q;
+                let dd = dq.dot(&dq);
+                if dd > 0.0 {
+                    let dr = r0 - &l.r;
+                    let u = (dr - &l.j * &dq) / dd;
+                    l.j += u * dq.transpose();
+                    l.q.copy_from(&self.q);
+                    l.r.copy_from(r0);
+                    l.updates += 1;
+                    return Some(l.j.clone());
+                }
+            }
+        }
         let h = self.step;
         let (model, pairing, q0) = (self.model, &self.pairing, &self.q);
+        let (full, active) = (&self.full, &self.active);
         let cols: Result<Vec<DVector<f64>>> = (0..n)
             .into_par_iter()
             .map(|j| {
                 let mut q = q0.clone();
                 q[j] += h;
-                Ok((residuals_at(model, pairing, q.as_slice())? - r0) / h)
+                Ok((residuals_at(model, pairing, &expand(full, active, q.as_slice()))? - r0) / h)
             })
             .collect();
         match cols {
-            Ok(c) => Some(DMatrix::from_columns(&c)),
+            Ok(c) => {
+                let j = DMatrix::from_columns(&c);
+                if self.secant {
+                    *self.last.borrow_mut() = Some(LastJacobian {
+                        q: self.q.clone(),
+                        r: r0.clone(),
+                        j: j.clone(),
+                        updates: 0,
+                    });
+                }
+                Some(j)
+            }
             Err(e) => {
                 *self.error.borrow_mut() = Some(e);
                 None
@@ -653,50 +746,81 @@ fn cost_of(r: &[f64]) -> f64 {
     0.5 * r.iter().map(|x| x * x).sum::<f64>()
 }
 
-/// Levenberg–Marquardt from `q0`, re-pairing between runs.
-fn local_fit(model: &Model, q0: &[f64], params: &CalibrationParams) -> Result<LocalFit> {
+/// Levenberg–Marquardt from `q0`, re-pairing between runs; Jacobians by
+/// secant updates between finite differences when `secant`, else by
+/// finite differences only.
+fn local_fit(
+    model: &Model,
+    q0: &[f64],
+    params: &CalibrationParams,
+    secant: bool,
+) -> Result<LocalFit> {
     let before = model.evaluations.load(Ordering::Relaxed);
     let mut q = q0.to_vec();
+    let n = q.len();
+    let mut held = vec![false; n];
     let mut pairing = model.pairing(&model.frequencies(&model.p_of(&q))?)?;
+    // A secant fit only screens a start: its end is polished (or dropped).
+    let (ftol, xtol) = if secant {
+        (params.screen_tolerance, params.screen_tolerance)
+    } else {
+        (params.ftol, params.xtol)
+    };
     let lm = LevenbergMarquardt::new()
-        .with_ftol(params.ftol)
-        .with_xtol(params.xtol)
+        .with_ftol(ftol)
+        .with_xtol(xtol)
         .with_gtol(0.0)
         .with_patience(params.patience.max(1));
     let mut termination = String::from("not run");
     let mut converged = false;
     let mut cost = f64::INFINITY;
-    for round in 0..params.pairing_rounds.max(1) {
-        let mut problem = Problem {
-            model,
-            pairing: pairing.clone(),
-            q: DVector::from_vec(q.clone()),
-            r: None,
-            step: params.difference_step,
-            error: RefCell::new(None),
-        };
-        problem.set_params(&DVector::from_vec(q.clone()));
-        let (p, report) = lm.minimize(problem);
-        if let Some(e) = p.error.borrow_mut().take() {
-            if e.is_input() {
-                return Err(e);
+    let rounds = params.pairing_rounds.max(1) + n;
+    for round in 0..rounds {
+        let active: Vec<usize> = (0..n).filter(|&j| !held[j]).collect();
+        let successful = if active.is_empty() {
+            termination = "every parameter on a bound".into();
+            true
+        } else {
+            let qa: Vec<f64> = active.iter().map(|&j| q[j]).collect();
+            let mut problem = Problem {
+                model,
+                pairing: pairing.clone(),
+                full: q.clone(),
+                active,
+                q: DVector::from_vec(qa.clone()),
+                r: None,
+                step: params.difference_step,
+                secant,
+                last: RefCell::new(None),
+                error: RefCell::new(None),
+            };
+            problem.set_params(&DVector::from_vec(qa));
+            let (p, report) = lm.minimize(problem);
+            if let Some(e) = p.error.borrow_mut().take() {
+                if e.is_input() {
+                    return Err(e);
+                }
+                termination = format!("model evaluation failed: {e}");
+                converged = false;
+                break;
             }
-            termination = format!("model evaluation failed: {e}");
-            converged = false;
-            break;
-        }
-        q = p.q.as_slice().to_vec();
+            q = p.expand(p.q.as_slice());
+            termination = format!("{:?}", report.termination);
+            report.termination.was_successful()
+        };
         let f = model.frequencies(&model.p_of(&q))?;
         let next = model.pairing(&f)?;
-        cost = cost_of(&model.residuals(&f, &next));
-        termination = format!("{:?}", report.termination);
-        if next == pairing {
-            converged = report.termination.was_successful();
+        let r = model.residuals(&f, &next);
+        cost = cost_of(&r);
+        let bounds_moved = hold_on_bounds(model, &mut q, &mut held, &next, &r)?;
+        if next == pairing && !bounds_moved {
+            converged = successful;
             break;
         }
         pairing = next;
-        if round + 1 == params.pairing_rounds.max(1) {
-            termination = format!("{termination}; the mode pairing did not settle");
+        if round + 1 == rounds {
+            termination =
+                format!("{termination}; the mode pairing or the bound set did not settle");
         }
     }
     Ok(LocalFit {
@@ -706,6 +830,60 @@ fn local_fit(model: &Model, q0: &[f64], params: &CalibrationParams) -> Result<Lo
         termination,
         evaluations: model.evaluations.load(Ordering::Relaxed) - before,
     })
+}
+
+/// Bounds at the end of a Levenberg–Marquardt run (an active set): a free
+/// parameter within 10⁻³ of the bound width of a bound, where the cost
+/// grows inward (one-sided difference of ½ Σ r² over 10⁻⁴ of the width,
+/// at the pairing `pairing`), is held exactly on that bound (q = ±π/2) for
+/// the next run; a held parameter whose cost falls inward is released
+/// 10⁻³ of the width inside. The transform alone would make such a
+/// parameter converge only linearly (∂p/∂q = 0 on the bound) and the other
+/// parameters with it. `r` are the residuals at `q`. True when the held
+/// set changed.
+fn hold_on_bounds(
+    model: &Model,
+    q: &mut [f64],
+    held: &mut [bool],
+    pairing: &[Vec<usize>],
+    r: &[f64],
+) -> Result<bool> {
+    let p = model.p_of(q);
+    let c0 = cost_of(r);
+    let mut moved = false;
+    for (j, fp) in model.free.iter().enumerate() {
+        let w = fp.upper - fp.lower;
+        let t = (p[j] - fp.lower) / w;
+        let side = if t < 1e-3 {
+            1.0
+        } else if t > 1.0 - 1e-3 {
+            -1.0
+        } else {
+            continue;
+        };
+        let bound = if side > 0.0 { fp.lower } else { fp.upper };
+        let mut pi = p.clone();
+        pi[j] = bound + side * 1e-4 * w;
+        let inward = cost_of(&model.residuals(&model.frequencies(&pi)?, pairing));
+        let on = if held[j] {
+            c0
+        } else {
+            let mut pb = p.clone();
+            pb[j] = bound;
+            cost_of(&model.residuals(&model.frequencies(&pb)?, pairing))
+        };
+        let grows_inward = inward >= on;
+        if grows_inward && !held[j] {
+            held[j] = true;
+            q[j] = fp.unbounded(bound);
+            moved = true;
+        } else if !grows_inward && held[j] {
+            held[j] = false;
+            q[j] = fp.unbounded(bound + side * 1e-3 * w);
+            moved = true;
+        }
+    }
+    Ok(moved)
 }
 
 /// The radical inverse of `index` in base `base`: the Halton coordinate.
@@ -823,7 +1001,29 @@ pub fn calibrate(
 
     let mut fits = Vec::with_capacity(q_starts.len());
     for q0 in &q_starts {
-        fits.push((q0.clone(), local_fit(&model, q0, params)?));
+        fits.push((q0.clone(), local_fit(&model, q0, params, params.secant)?));
+    }
+    // Polish: the lowest-cost end point (converged ends first) again with
+    // finite-difference Jacobians; its convergence is the start's.
+    if params.secant {
+        let k = (0..fits.len())
+            .min_by(|&a, &b| {
+                let (fa, fb) = (&fits[a].1, &fits[b].1);
+                fb.converged
+                    .cmp(&fa.converged)
+                    .then(fa.cost.total_cmp(&fb.cost))
+            })
+            .expect("at least one start");
+        let f = &fits[k].1;
+        let polished = local_fit(&model, &f.q.clone(), params, false)?;
+        fits[k].1 = LocalFit {
+            termination: format!(
+                "{}; polished with finite differences: {}",
+                f.termination, polished.termination
+            ),
+            evaluations: f.evaluations + polished.evaluations,
+            ..polished
+        };
     }
     let start_reports: Vec<StartReport> = fits
         .iter()

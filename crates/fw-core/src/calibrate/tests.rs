@@ -380,3 +380,59 @@ fn measured_shape_errors_name_the_key() {
     let e = compare(&coarse_duke(), &data, &CalibrationParams::default()).unwrap_err();
     assert!(e.to_string().starts_with("points[0].component"), "{e}");
 }
+
+/// The cache's exact E, ρ rescaling (the calibration's shortcut) against a
+/// new solve, on the coarse duke case in the converged formulation
+/// (attachment and in-plane modes in B and C): frequencies to 1e-9,
+/// mass-normalised shapes to 1e-6 of their largest entry (up to sign).
+#[test]
+fn a_rescaled_basis_equals_a_new_solve() {
+    let over = |c: &Case, kv: &[(&str, &str)]| {
+        let o: Vec<(String, String)> = kv
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        c.with_overrides(&o).unwrap()
+    };
+    let base = over(
+        &coarse_duke(),
+        &[
+            ("modes.synthesis", "\"residual_flexibility\""),
+            ("B.hinge.pad_width", "0.01"),
+            ("C.hinge.pad_width", "0.01"),
+            ("B.hinge.kinematics", "\"3d\""),
+            ("C.hinge.kinematics", "\"3d\""),
+        ],
+    );
+    let varied = over(
+        &base,
+        &[
+            ("materials.aluminium.youngs_modulus", "72.5e9"),
+            ("materials.aluminium.density", "2620.0"),
+        ],
+    );
+    let cache = pipeline::ComponentModesCache::new(8);
+    cache.component_modes(&base).unwrap();
+    let rescaled = cache.component_modes(&varied).unwrap();
+    assert_eq!(cache.counts(), (1, 2, 3), "A found, B and C rescaled");
+    let solved = pipeline::component_modes(&varied).unwrap();
+    for (a, b) in rescaled.iter().zip(&solved) {
+        assert_eq!(a.spec, b.spec);
+        for (wa, wb) in a.omega.iter().zip(&b.omega) {
+            assert!((wa - wb).abs() <= 1e-9 * wb.abs().max(1e-9), "{wa} vs {wb}");
+        }
+        for (k, (sa, sb)) in a.shapes.iter().zip(&b.shapes).enumerate() {
+            let dot: f64 = sa.iter().zip(sb).map(|(x, y)| x * y).sum();
+            let big = sb.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let d = sa
+                .iter()
+                .zip(sb)
+                .fold(0.0f64, |m, (x, y)| m.max((x * dot.signum() - y).abs()));
+            assert!(
+                d <= 1e-6 * big,
+                "{} mode {k}: {d:e} of {big:e}",
+                a.spec.span
+            );
+        }
+    }
+}

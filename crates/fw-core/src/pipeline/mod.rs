@@ -354,14 +354,19 @@ pub fn case_with_value(case: &Case, path: &str, value: f64) -> Result<Case> {
 /// thickness, material, mesh, support), the number of elastic modes and
 /// the basis options (attachment loads, in-plane modes); the Lanczos
 /// parameters are the defaults. A hit is the basis a recomputation would
-/// give (the solve is deterministic), so results do not depend on what is
-/// cached. Owned by its caller (no process-global state); least recently
-/// used entries are dropped beyond `capacity`.
+/// give (the solve is deterministic). A plate that differs from a cached
+/// one only in Young's modulus or density is not solved again: the cached
+/// basis is rescaled exactly ([`PlateModes::rescaled_material`]), equal to
+/// a new solve to the eigensolver's tolerance (≈ 1e-12 relative in
+/// frequency). So results do not depend on what is cached beyond that.
+/// Owned by its caller (no process-global state); least recently used
+/// entries are dropped beyond `capacity`.
 #[derive(Debug)]
 pub struct ComponentModesCache {
     capacity: usize,
     entries: std::sync::Mutex<Vec<CacheEntry>>,
     hits: std::sync::atomic::AtomicUsize,
+    rescaled: std::sync::atomic::AtomicUsize,
     misses: std::sync::atomic::AtomicUsize,
 }
 
@@ -381,14 +386,19 @@ impl ComponentModesCache {
             capacity: capacity.max(1),
             entries: std::sync::Mutex::new(Vec::new()),
             hits: 0.into(),
+            rescaled: 0.into(),
             misses: 0.into(),
         }
     }
 
-    /// (bases found, bases computed) so far.
-    pub fn counts(&self) -> (usize, usize) {
+    /// (bases found, bases rescaled from a cached one, bases computed) so far.
+    pub fn counts(&self) -> (usize, usize, usize) {
         use std::sync::atomic::Ordering::Relaxed;
-        (self.hits.load(Relaxed), self.misses.load(Relaxed))
+        (
+            self.hits.load(Relaxed),
+            self.rescaled.load(Relaxed),
+            self.misses.load(Relaxed),
+        )
     }
 
     fn lookup(&self, spec: &PlateSpec, n: usize, options: &BasisOptions) -> Option<PlateModes> {
@@ -400,6 +410,17 @@ impl ComponentModesCache {
         let modes = (*entry.modes).clone();
         e.push(entry);
         Some(modes)
+    }
+
+    /// A cached basis of the same plate up to Young's modulus and density,
+    /// rescaled exactly to `spec` ([`PlateModes::rescaled_material`]); the
+    /// most recently used such entry.
+    fn rescaled(&self, spec: &PlateSpec, n: usize, options: &BasisOptions) -> Option<PlateModes> {
+        let e = self.entries.lock().unwrap_or_else(|p| p.into_inner());
+        e.iter()
+            .rev()
+            .filter(|x| x.n == n && &x.options == options)
+            .find_map(|x| x.modes.rescaled_material(spec))
     }
 
     fn insert(&self, spec: PlateSpec, n: usize, options: BasisOptions, modes: &PlateModes) {
@@ -437,6 +458,13 @@ impl ComponentModesCache {
                 if let Some(m) = self.lookup(&spec, n, &options[i]) {
                     self.hits.fetch_add(1, Relaxed);
                     return Ok(m);
+                }
+                if case.components[i].modes_file.is_none() {
+                    if let Some(m) = self.rescaled(&spec, n, &options[i]) {
+                        self.rescaled.fetch_add(1, Relaxed);
+                        self.insert(spec, n, options[i].clone(), &m);
+                        return Ok(m);
+                    }
                 }
                 self.misses.fetch_add(1, Relaxed);
                 let m = component_modes_of(case, i, n, &options[i], &params)?;

@@ -116,6 +116,52 @@ impl PlateModes {
             .collect()
     }
 
+    /// The same plate FE basis for the homogeneous plate `spec`, which
+    /// differs from `self.spec` at most in Young's modulus and density,
+    /// without a new eigensolution; `None` for external modes or a `spec`
+    /// that differs in anything else.
+    ///
+    /// Exact scaling: K = E K̂, M = ρ M̂ (K̂, M̂ of the geometry, thickness
+    /// and ν alone), so with a = E′/E, b = ρ′/ρ every eigenpair of
+    /// K φ = ω² M φ maps to ω′ = ω √(a / b), φ′ = φ / √b (unit modal mass
+    /// again). The residual-flexibility attachment vectors are Ritz vectors
+    /// of the same span (ψ = G_res f scales by 1/a, the span is unchanged),
+    /// so their Ritz frequencies and mass-normalised shapes map the same
+    /// way, as do the mass-normalised in-plane rigid modes (ω = 0). The
+    /// relative residuals are unchanged. Equal to a new solve up to the
+    /// eigensolver tolerance (its shift depends on E/ρ, [`super::eigen`]).
+    pub fn rescaled_material(&self, spec: &PlateSpec) -> Option<PlateModes> {
+        if !matches!(self.source, ModeSource::PlateFe) {
+            return None;
+        }
+        let same_geometry = PlateSpec {
+            youngs_modulus: self.spec.youngs_modulus,
+            density: self.spec.density,
+            ..spec.clone()
+        };
+        if same_geometry != self.spec {
+            return None;
+        }
+        let a = spec.youngs_modulus / self.spec.youngs_modulus;
+        let b = spec.density / self.spec.density;
+        if !(a.is_finite() && a > 0.0 && b.is_finite() && b > 0.0) {
+            return None;
+        }
+        let (w, s) = ((a / b).sqrt(), 1.0 / b.sqrt());
+        let mut m = self.clone();
+        m.spec = spec.clone();
+        m.omega.iter_mut().for_each(|x| *x *= w);
+        m.shapes
+            .iter_mut()
+            .flat_map(|v| v.iter_mut())
+            .for_each(|x| *x *= s);
+        m.inplane
+            .iter_mut()
+            .flat_map(|v| v.iter_mut())
+            .for_each(|x| *x *= s);
+        Some(m)
+    }
+
     /// The surface splines of external modes evaluated at a point, or
     /// `None` when the modes are evaluated by the element field.
     fn spline_at(&self, zeta: f64, eta: f64) -> Option<Vec<[f64; 3]>> {
