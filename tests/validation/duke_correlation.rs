@@ -245,9 +245,12 @@ fn render_summary(w: &mut String, s: &Study) {
         paper_rms(1, &s.runs[0].prediction[1].modes),
         paper_rms(2, &s.runs[0].prediction[2].modes)
     );
-    let row = |w: &mut String, name: String, fit: String, p: &[ConfigurationResiduals], f: &[Option<Critical>]| {
-        let (sp, fr): (Vec<String>, Vec<String>) =
-            (0..3).map(|k| speed_vs_band(&f[k], k)).unzip();
+    let row = |w: &mut String,
+               name: String,
+               fit: String,
+               p: &[ConfigurationResiduals],
+               f: &[Option<Critical>]| {
+        let (sp, fr): (Vec<String>, Vec<String>) = (0..3).map(|k| speed_vs_band(&f[k], k)).unzip();
         let _ = writeln!(
             w,
             "| {name} | {fit} | {:.3} | {:.3} | {:.3} | {} | {} |",
@@ -270,7 +273,10 @@ fn render_summary(w: &mut String, s: &Study) {
     for r in &s.runs {
         row(
             w,
-            format!("{} formulation, calibrated, {} free set", r.formulation, r.free_set),
+            format!(
+                "{} formulation, calibrated, {} free set",
+                r.formulation, r.free_set
+            ),
             if poor(&r.calibration) { "poor" } else { "no" }.into(),
             &r.prediction,
             &r.flutter,

@@ -7,6 +7,7 @@
 mod bertin_swept_wing;
 mod code_aster_sdls02_skew_cantilever;
 mod dihedral_wing;
+mod duke_correlation;
 mod duke_flutter;
 mod duke_lco;
 mod duke_table1;
