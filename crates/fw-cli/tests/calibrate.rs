@@ -46,10 +46,22 @@ fn bad_input_exits_2_naming_the_key() {
         "set.toml",
         "[[configurations]]\nname = \"a\"\nset = { \"C.fold_angle\" = 95.0 }\nfrequencies_hz = [3.0]\n",
     );
-    let (bad, good, override_bad) = (
+    let syntax = temp_file(
+        "bad",
+        "syntax.toml",
+        "[[configurations]]\nname = = \"a\"\nfrequencies_hz = [3.0]\n",
+    );
+    let typed = temp_file(
+        "bad",
+        "typed.toml",
+        "[[configurations]]\nname = \"a\"\nfrequencies_hz = \"fast\"\n",
+    );
+    let (bad, good, override_bad, syntax, typed) = (
         bad.to_str().unwrap(),
         good.to_str().unwrap(),
         override_bad.to_str().unwrap(),
+        syntax.to_str().unwrap(),
+        typed.to_str().unwrap(),
     );
     for (args, key) in [
         (
@@ -57,8 +69,20 @@ fn bad_input_exits_2_naming_the_key() {
             "configurations[0].frequencies_hz[1]",
         ),
         (
+            vec!["--measured", syntax, "--free", "C.span=0.1:0.2"],
+            "line 2",
+        ),
+        (
+            vec!["--measured", typed, "--free", "C.span=0.1:0.2"],
+            "frequencies_hz",
+        ),
+        (
             vec!["--measured", good, "--free", "B.material=0:1"],
             "B.material",
+        ),
+        (
+            vec!["--measured", good, "--free", "B.span=low:0.3"],
+            "B.span",
         ),
         (
             vec!["--measured", good, "--free", "B.mesh[0]=1:40"],
@@ -66,6 +90,10 @@ fn bad_input_exits_2_naming_the_key() {
         ),
         (
             vec!["--measured", good, "--free", "B.span=0.3:0.1"],
+            "B.span",
+        ),
+        (
+            vec!["--measured", good, "--free", "B.span=0.2:0.2"],
             "B.span",
         ),
         (
