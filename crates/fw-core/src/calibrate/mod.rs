@@ -29,7 +29,7 @@
 //!   LM would creep onto it linearly, so between runs a parameter within
 //!   10⁻³ of the width of a bound where the cost grows inward is held on
 //!   the bound (an active set), and released when the cost falls inward
-//!   ([`hold_on_bounds`]).
+//!   (`hold_on_bounds`).
 //! - **Optimiser:** `levenberg-marquardt` (MINPACK's trust-region LM on
 //!   nalgebra). Jacobian by forward differences in q, its columns in
 //!   parallel (rayon), and the configurations' syntheses of each
@@ -1015,7 +1015,7 @@ pub fn calibrate(
             })
             .expect("at least one start");
         let f = &fits[k].1;
-        let polished = local_fit(&model, &f.q.clone(), params, false)?;
+        let polished = local_fit(&model, &f.q, params, false)?;
         fits[k].1 = LocalFit {
             termination: format!(
                 "{}; polished with finite differences: {}",
