@@ -471,7 +471,36 @@ fn render(s: &Study) -> String {
 
 /// Hand-written reading of the generated numbers (kept in the generator so
 /// the document is reproducible; revisit when re-blessing).
-const READING: &str = "";
+const READING: &str = "
+### Reading
+
+- **The fit itself.** Updating the paper formulation to the θ_C = 0° test
+  brings its six frequencies from an RMS log residual of 0.19 to 0.027,
+  better than the paper's own theory (0.061); it transfers to the
+  held-out θ_C = 30° (0.055 against the paper's 0.066) but not to 60°
+  (0.118 against 0.127; the first two modes there come out 14 % and 17 %
+  low). It does so with two parameters on their bounds (C's sweep at its
+  straight-trailing-edge limit, E at the bottom of the handbook range) and
+  a B 38 % shorter than the 7-strip reconstruction: the fit buys the
+  frequencies with the geometry, and the standard errors of B's sweep
+  (± 25°) and of E (± 54 GPa) are of the order of, or beyond, their
+  ranges. The converged formulation cannot be fitted within the
+  protocol's bounds (RMS 0.125; mode 1 is 21 % low and mode 3 20 % high: a
+  poor fit). The protocol's alternative with effective hinge stiffnesses
+  is still poor (0.095), with both stiffnesses on their bounds and B's
+  undetermined (rank 4 of 5, the null direction almost purely
+  `B.hinge.stiffness`).
+- **Flutter.** No calibrated case reaches a measured band. At θ_C = 0°
+  updating moves the paper formulation from 11.35 to 12.25 m/s and the
+  converged one from 9.04 to 12.49 m/s, still 32 % and 31 % below the
+  band's lower end, with flutter frequencies 16 % and 24 % low; the
+  alternative is 38 % low. The closest held-out point is the converged
+  formulation at θ_C = 60° (14 % below the band). The paper states 10–15 %
+  for its own theory. Matching six natural frequencies at one fold angle
+  does not fix what sets the flutter speed of this reconstruction; these
+  numbers do not say what does (the hinge model, the aerodynamic
+  reconstruction, or the geometry the fit traded for frequency).
+";
 
 /// Bless-only study, else the cheap check (see the module doc).
 #[test]
