@@ -459,12 +459,12 @@ impl ComponentModesCache {
                     self.hits.fetch_add(1, Relaxed);
                     return Ok(m);
                 }
-                if case.components[i].modes_file.is_none() {
-                    if let Some(m) = self.rescaled(&spec, n, &options[i]) {
-                        self.rescaled.fetch_add(1, Relaxed);
-                        self.insert(spec, n, options[i].clone(), &m);
-                        return Ok(m);
-                    }
+                if case.components[i].modes_file.is_none()
+                    && let Some(m) = self.rescaled(&spec, n, &options[i])
+                {
+                    self.rescaled.fetch_add(1, Relaxed);
+                    self.insert(spec, n, options[i].clone(), &m);
+                    return Ok(m);
                 }
                 self.misses.fetch_add(1, Relaxed);
                 let m = component_modes_of(case, i, n, &options[i], &params)?;
