@@ -2,9 +2,10 @@
 //! lattice refined in Δx by 1×, 2× and 4× (wake lengths kept in metres, so
 //! the wake panel counts double with each refinement; spanwise strips
 //! unchanged). Prints a markdown table: lattice size, per-geometry set-up
-//! (lattice and A⁻¹B; the wake elimination of the fast path), the fast
-//! sweep and its cost per speed, and one dense full-order eigen-solve (the
-//! per-speed cost of the reference path).
+//! (lattice and its modal products; the wake elimination of the fast path;
+//! the dense `A⁻¹B`, which only the dense path and the fast path's deepest
+//! fallback build), the fast sweep and its cost per speed, and one dense
+//! full-order eigen-solve (the per-speed cost of the reference path).
 //!
 //! Run: `cargo bench --bench lattice_scaling` (≈ 2 min; the 4× set-up
 //! dominates). Plain timing, not criterion: each configuration is built
@@ -12,16 +13,15 @@
 
 use std::time::Instant;
 
-use fw_core::aero::LatticeTransfer;
 use fw_core::aeroelastic::{FullOrder, RootSource, Scheme, Solver};
 use fw_core::case::Case;
 use fw_core::pipeline;
 
 fn main() {
     println!(
-        "| Δx refinement | n_Γ | lattice + A⁻¹B | wake elimination | fast sweep, 141 speeds | per speed | one full-order eigen-solve |"
+        "| Δx refinement | n_Γ | lattice | wake elimination | dense A⁻¹B (fallback only) | fast sweep, 141 speeds | per speed | one full-order eigen-solve |"
     );
-    println!("|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|");
     for f in [1usize, 2, 4] {
         let base = Case::duke();
         let mut ov = vec![(
@@ -39,11 +39,15 @@ fn main() {
         let comps = pipeline::component_modes(&case).unwrap();
         let system = pipeline::system_modes(&case, &comps).unwrap();
         let t = Instant::now();
-        let mut basis = pipeline::aero_basis(&case, &comps, Solver::Full).unwrap();
+        let full_basis = pipeline::aero_basis(&case, &comps, Solver::Full).unwrap();
         let t_lattice = t.elapsed().as_secs_f64();
         let t = Instant::now();
-        let exact = LatticeTransfer::new(&basis.lattice).unwrap();
-        let t_exact = t.elapsed().as_secs_f64();
+        let basis = pipeline::aero_basis(&case, &comps, Solver::Fast).unwrap();
+        let t_exact = (t.elapsed().as_secs_f64() - t_lattice).max(0.0);
+        let t = Instant::now();
+        full_basis.lattice.get().unwrap();
+        let t_dense = t.elapsed().as_secs_f64();
+        drop(full_basis);
         let speeds = case.speeds();
         let best_of_three = |basis: &pipeline::AeroBasis| {
             let model = pipeline::flutter_model(&case, &system, basis).unwrap();
@@ -64,10 +68,10 @@ fn main() {
             }
             (best, crit, model)
         };
-        basis.transfer = Some(exact);
         let (best, crit, model) = best_of_three(&basis);
+        let fallback = basis.lattice.is_built();
         let full = FullOrder {
-            lattice: &model.lattice,
+            lattice: model.lattice.get().unwrap(),
             structure: &model.structure,
             density: case.flow.density,
             scheme: Scheme::Exact,
@@ -77,11 +81,10 @@ fn main() {
         let t_full = t.elapsed().as_secs_f64();
         let per = |t: f64| 1e3 * t / speeds.len() as f64;
         println!(
-            "| {f}× | {} | {t_lattice:.2} s | {:.3} s | {best:.3} s | {:.2} ms | {t_full:.2} s |",
-            model.lattice.n_gamma(),
-            t_exact,
+            "| {f}× | {} | {t_lattice:.2} s | {t_exact:.3} s | {t_dense:.2} s | {best:.3} s | {:.2} ms | {t_full:.2} s |",
+            model.transfer.as_ref().map_or(0, |x| x.order()),
             per(best),
         );
-        eprintln!("  {f}×: critical {crit:?}");
+        eprintln!("  {f}×: critical {crit:?}, dense fallback used: {fallback}");
     }
 }

@@ -33,19 +33,17 @@ fn duke_model(solver: Solver) -> FlutterModel {
 fn bench(c: &mut Criterion) {
     let model = duke_model(Solver::Fast);
     let full = FullOrder {
-        lattice: &model.lattice,
+        lattice: model.lattice.get().unwrap(),
         structure: &model.structure,
         density: 1.225,
         scheme: Scheme::Exact,
     };
     let fast = FastOrder {
         aero: model.transfer.as_ref().unwrap(),
-        full: FullOrder {
-            lattice: &model.lattice,
-            structure: &model.structure,
-            density: 1.225,
-            scheme: Scheme::Exact,
-        },
+        dense: &model.lattice,
+        structure: &model.structure,
+        density: 1.225,
+        scheme: Scheme::Exact,
     };
     // Branch roots at 19.75 m/s as the Newton guesses at 20 m/s (one grid step).
     let sweep = pipeline::sweep_model(

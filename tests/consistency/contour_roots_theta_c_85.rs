@@ -36,7 +36,7 @@ fn contour_roots_match_dense_eigenvalues() {
     let model = pipeline::flutter_model(&case, &system, &basis).unwrap();
     let (speed, air, rho) = (5.0, 0.171875, case.flow.density);
     let full = FullOrder {
-        lattice: &model.lattice,
+        lattice: model.lattice.get().unwrap(),
         structure: &model.structure,
         density: rho,
         scheme: Scheme::Exact,
@@ -73,12 +73,10 @@ fn contour_roots_match_dense_eigenvalues() {
     // Newton finds from each (as at the deepest bisection level).
     let solver = FastOrder {
         aero: exact,
-        full: FullOrder {
-            lattice: &model.lattice,
-            structure: &model.structure,
-            density: rho,
-            scheme: Scheme::Exact,
-        },
+        dense: &model.lattice,
+        structure: &model.structure,
+        density: rho,
+        scheme: Scheme::Exact,
     };
     let newton = solver.newton_roots(speed, air, &centers).unwrap();
     let within: Vec<f64> = newton

@@ -59,7 +59,7 @@ fn duke_theta_c_30_hump_mode_onset_and_offset() {
     // Each refined point is a zero of the full-order damping to the 0.01 m/s
     // resolution: the full-order root of that frequency changes sign across it.
     let full = FullOrder {
-        lattice: &model.lattice,
+        lattice: model.lattice.get().unwrap(),
         structure: &model.structure,
         density: case.flow.density,
         scheme: Scheme::Exact,

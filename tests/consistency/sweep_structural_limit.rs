@@ -23,13 +23,13 @@ fn duke_no_air_roots_are_the_system_modes() {
         (5.0, Scheme::Trapezoidal),
     ] {
         let src = FullOrder {
-            lattice: &model.lattice,
+            lattice: model.lattice.get().unwrap(),
             structure: &model.structure,
             density: 0.0,
             scheme,
         };
         let roots = src.roots(speed).unwrap();
-        let dt = model.lattice.dt(speed);
+        let dt = model.lattice.get().unwrap().dt(speed);
         let mut worst_warp: f64 = 0.0;
         for (i, s) in expected.iter().enumerate() {
             let target = match scheme {

@@ -38,7 +38,7 @@
 //! against the 2-D reference): see the table in docs/lco.md, section
 //! "Typical section with a cubic pitch spring".
 
-use fw_core::aero::LatticeTransfer;
+use fw_core::aero::{DenseLattice, LatticeTransfer};
 use fw_core::aeroelastic::{Scheme, TrackParams, sweep_fast};
 use fw_core::case::HingeLaw;
 use fw_core::report::InstabilityKind;
@@ -113,9 +113,9 @@ pub fn lattice_spec(n_chord: usize, wake_chords: usize) -> LatticeSpec {
 
 /// The lattice section's linear flutter speed [m/s] and frequency [Hz].
 pub fn lattice_flutter(sec: &LatticeSection, density: f64) -> (f64, f64) {
-    let transfer = LatticeTransfer::new(&sec.map).unwrap();
+    let transfer = LatticeTransfer::from_operator(&sec.map.operator).unwrap();
     let res = sweep_fast(
-        &sec.map,
+        &DenseLattice::from_map(sec.map.clone()),
         &transfer,
         &sec.structure,
         density,

@@ -34,7 +34,7 @@
 //! in the pressure (Eq. 15), the downwash map (Eq. 13) or the structural
 //! step moves these by far more.
 
-use fw_core::aero::LatticeTransfer;
+use fw_core::aero::{DenseLattice, LatticeTransfer};
 use fw_core::aeroelastic::{Scheme, TrackParams, sweep_fast};
 use fw_core::report::InstabilityKind;
 use fw_tests::typical_section::{LatticeSection, LatticeSpec, Section, theodorsen_flutter};
@@ -70,9 +70,9 @@ fn lattice_flutter(s: &Section, n_chord: usize) -> (f64, f64) {
     };
     let sec = LatticeSection::new(s, &spec);
     let speeds = sec.case.speeds();
-    let transfer = LatticeTransfer::new(&sec.map).unwrap();
+    let transfer = LatticeTransfer::from_operator(&sec.map.operator).unwrap();
     let res = sweep_fast(
-        &sec.map,
+        &DenseLattice::from_map(sec.map.clone()),
         &transfer,
         &sec.structure,
         spec.density,

@@ -135,7 +135,7 @@ pub use gaf::{FrequencyResponse, GafMatrix};
 pub use kernel::{Parallelism, influence_matrix};
 pub use lattice::{Lattice, LatticeSpec, SamplePoints, Strip, WakeElement, WingElement};
 pub use modal::sample_modes;
-pub use operator::{AeroOperator, LatticeMap, WakeLayout, WakeStrip};
+pub use operator::{AeroOperator, DenseLattice, LatticeMap, LatticeSystem, WakeLayout, WakeStrip};
 pub use steady::{SteadySolution, StripLoad};
 pub use transfer::LatticeTransfer;
 pub use unsteady::{DiscreteSystem, ModalSamples, TimeMarcher};

@@ -16,6 +16,7 @@
 //!   shapes at the vortex points: `F₊ = W P2`, `F₋ = W P1`).
 
 use std::ops::Range;
+use std::sync::{Arc, OnceLock};
 
 use faer::Mat;
 use faer::linalg::solvers::Solve;
@@ -86,6 +87,112 @@ impl WakeLayout {
     /// α of the last wake element [-].
     pub fn relaxation(&self) -> f64 {
         self.relaxation
+    }
+
+    /// \[A\] and \[B\] of Eq. (12) (n × n) with the influence rows
+    /// `influence` (K, M × n, Eq. 11) on the wing and this layout's wake
+    /// rows: shedding `Γ_w1⁺ + T_s⁺ − T_s = 0`, convection `Γ_wk⁺ −
+    /// Γ_w(k−1) = 0` and Hall's last element `Γ_wN⁺ − Γ_w(N−1) − αΓ_wN = 0`
+    /// ([`super::unsteady`]).
+    pub(crate) fn matrices(&self, influence: &Mat<f64>) -> (Mat<f64>, Mat<f64>) {
+        let (m, n) = (self.n_wing, influence.ncols());
+        let mut a = Mat::<f64>::zeros(n, n);
+        let mut b = Mat::<f64>::zeros(n, n);
+        for j in 0..n {
+            for i in 0..m {
+                a[(i, j)] = influence[(i, j)];
+            }
+        }
+        for st in &self.strips {
+            let w1 = st.first_wake;
+            a[(w1, w1)] = 1.0;
+            for j in st.wing.clone() {
+                a[(w1, j)] = 1.0;
+                b[(w1, j)] = -1.0;
+            }
+            for k in 1..st.n_wake {
+                a[(w1 + k, w1 + k)] = 1.0;
+                b[(w1 + k, w1 + k - 1)] = -1.0;
+            }
+            let last = w1 + st.n_wake - 1;
+            b[(last, last)] -= self.relaxation;
+        }
+        (a, b)
+    }
+}
+
+/// The lattice of Eqs. (12)–(14) and (18) in modal coordinates without its
+/// n × n matrices: the influence rows K of \[A\] and the wake's delay line
+/// ([`WakeLayout`]) define \[A\] and \[B\]. What the transfer function
+/// is built from ([`super::LatticeTransfer::new`]), and all that the dense
+/// map needs to assemble them ([`LatticeSystem::operator`]).
+#[derive(Debug, Clone)]
+pub struct LatticeSystem {
+    /// Streamwise element size Δx [m]; Δt = Δx/U.
+    pub panel_length: f64,
+    /// K (M × n) of Eq. (11), the wing rows of \[A\] [1/m].
+    pub influence: Mat<f64>,
+    /// Downwash per unit modal velocity (n × R, zero wake rows), as
+    /// [`AeroOperator::E_velocity`].
+    pub E_velocity: Mat<f64>,
+    /// Downwash per unit ν and unit airspeed (n × R), as
+    /// [`AeroOperator::E_slope`].
+    pub E_slope: Mat<f64>,
+    /// F₊ of Eq. (18) (R × n).
+    pub F_next: Mat<f64>,
+    /// F₋ of Eq. (18) (R × n).
+    pub F_prev: Mat<f64>,
+    /// The wake's delay line (the rows of \[A\], \[B\] below the wing).
+    pub layout: WakeLayout,
+}
+
+impl LatticeSystem {
+    /// The compact form of an operator that carries its wake layout (its
+    /// wing rows of \[A\] as K; the wake rows are the layout's).
+    ///
+    /// Errors: [`Error::Input`] for an operator without a layout.
+    pub fn from_operator(op: &AeroOperator) -> Result<LatticeSystem> {
+        let layout = op.wake.clone().ok_or_else(|| {
+            Error::input(
+                "aero operator",
+                "no wake layout (an operator not built from a lattice has no delay line to eliminate)",
+            )
+        })?;
+        Ok(LatticeSystem {
+            panel_length: op.panel_length,
+            influence: op.A.subrows(0, layout.n_wing.min(op.A.nrows())).to_owned(),
+            E_velocity: op.E_velocity.clone(),
+            E_slope: op.E_slope.clone(),
+            F_next: op.F_next.clone(),
+            F_prev: op.F_prev.clone(),
+            layout,
+        })
+    }
+
+    /// The dense operator: \[A\], \[B\] assembled
+    /// ([`WakeLayout::matrices`]).
+    pub fn operator(&self) -> AeroOperator {
+        let (A, B) = self.layout.matrices(&self.influence);
+        AeroOperator {
+            panel_length: self.panel_length,
+            A,
+            B,
+            E_velocity: self.E_velocity.clone(),
+            E_slope: self.E_slope.clone(),
+            F_next: self.F_next.clone(),
+            F_prev: self.F_prev.clone(),
+            wake: Some(self.layout.clone()),
+        }
+    }
+
+    /// Number of circulation unknowns n.
+    pub fn n_gamma(&self) -> usize {
+        self.influence.ncols()
+    }
+
+    /// Number of modes R.
+    pub fn n_modes(&self) -> usize {
+        self.E_velocity.ncols()
     }
 }
 
@@ -187,6 +294,11 @@ impl LatticeMap {
     /// Errors: [`Error::Singular`] if A is singular (a badly posed lattice),
     /// [`Error::Input`] for inconsistent shapes.
     pub fn new(op: &AeroOperator) -> Result<Self> {
+        Self::from_operator(op.clone())
+    }
+
+    /// [`LatticeMap::new`], keeping `op` itself.
+    pub fn from_operator(op: AeroOperator) -> Result<Self> {
         let n = op.A.nrows();
         let R = op.E_velocity.ncols();
         let shapes_ok = op.A.ncols() == n
@@ -241,7 +353,7 @@ impl LatticeMap {
             FPv,
             FPs,
             Fg,
-            operator: op.clone(),
+            operator: op,
         })
     }
 
@@ -307,5 +419,106 @@ impl LatticeMap {
                 self.Ps[(i, j - R)]
             }
         })
+    }
+}
+
+/// Where a [`DenseLattice`] comes from.
+#[derive(Debug, Clone)]
+enum DenseSource {
+    /// Assembled from the compact lattice ([`LatticeSystem::operator`]).
+    System(Box<LatticeSystem>),
+    /// Another dense lattice in coordinates q, projected by T (q = T ν).
+    Projected(Arc<DenseLattice>, Mat<f64>),
+    /// Given already built.
+    Built(usize),
+}
+
+/// The dense one-step map of a lattice ([`LatticeMap`]: `M_a = −A⁻¹B`,
+/// O(n³) work and n × n memory), built on first use and kept. The fast
+/// sweep needs it only where its local root searches cannot decide; the
+/// full-order sweep, the state space and the time march always.
+#[derive(Debug, Clone)]
+pub struct DenseLattice {
+    source: DenseSource,
+    map: OnceLock<Result<LatticeMap>>,
+}
+
+impl DenseLattice {
+    /// The dense map of `system`, built when first asked for.
+    pub fn new(system: LatticeSystem) -> DenseLattice {
+        DenseLattice {
+            source: DenseSource::System(Box::new(system)),
+            map: OnceLock::new(),
+        }
+    }
+
+    /// A map already built.
+    pub fn from_map(map: LatticeMap) -> DenseLattice {
+        DenseLattice {
+            source: DenseSource::Built(map.n_modes()),
+            map: OnceLock::from(Ok(map)),
+        }
+    }
+
+    /// The map of `parent` in the coordinates ν with `q = T ν`
+    /// ([`LatticeMap::project`] of the parent's map when first asked for;
+    /// the parent's is built once for all its projections).
+    ///
+    /// Errors: [`Error::Input`] if T's rows are not the parent's modes.
+    pub fn projected(parent: Arc<DenseLattice>, T: &Mat<f64>) -> Result<DenseLattice> {
+        if T.nrows() != parent.n_modes() {
+            return Err(Error::input(
+                "modes",
+                format!(
+                    "a basis of {} rows for an operator of {} modes",
+                    T.nrows(),
+                    parent.n_modes()
+                ),
+            ));
+        }
+        Ok(DenseLattice {
+            source: DenseSource::Projected(parent, T.clone()),
+            map: OnceLock::new(),
+        })
+    }
+
+    /// Number of modes of the map.
+    pub fn n_modes(&self) -> usize {
+        match &self.source {
+            DenseSource::System(s) => s.n_modes(),
+            DenseSource::Projected(_, T) => T.ncols(),
+            DenseSource::Built(r) => *r,
+        }
+    }
+
+    /// The map, built now if not yet (its error, if building fails, is
+    /// kept and returned again).
+    pub fn get(&self) -> Result<&LatticeMap> {
+        self.map
+            .get_or_init(|| match &self.source {
+                DenseSource::System(s) => LatticeMap::from_operator(s.operator()),
+                DenseSource::Projected(parent, T) => parent.get()?.project(T),
+                DenseSource::Built(_) => Err(Error::Numerical {
+                    what: "a built dense lattice without its map".into(),
+                }),
+            })
+            .as_ref()
+            .map_err(Clone::clone)
+    }
+
+    /// Whether the map has been built.
+    pub fn is_built(&self) -> bool {
+        self.map.get().is_some()
+    }
+
+    /// The map itself, built now if not yet.
+    pub fn into_map(self) -> Result<LatticeMap> {
+        self.get()?;
+        match self.map.into_inner() {
+            Some(m) => m,
+            None => Err(Error::Numerical {
+                what: "dense lattice map missing after it was built".into(),
+            }),
+        }
     }
 }

@@ -24,18 +24,30 @@
 //! ```
 //!
 //! where `S V`, `F±V` are sums of the precomputed columns of `S J`, `F± J`
-//! weighted by `c_k`. The transfer function is `G(z) = H(z) − D₀ − z D₁`
+//! weighted by `c_k`. The outputs need only `zF₊V + F₋V`: with the wake
+//! rows `z c_1 = 1 − z`, `z c_k = c_{k−1}` (1 < k < N) and `z c_N = c_{N−1}
+//! + α c_N`, per strip
+//!
+//! ```text
+//!   (zF₊V + F₋V)_s = (1 − z) F₊J_1 + Σ_k c_k W_k,
+//!   W_k = F₋J_k + F₊J_{k+1} (k < N),   W_N = F₋J_N + α F₊J_N,
+//! ```
+//!
+//! so one pass over the wake columns `[S J; W]` (n_s + R rows) gives the
+//! strip sums and the outputs, vectorised over the rows with the
+//! instruction set found at run time ([`StripSums`]). The transfer
+//! function is `G(z) = H(z) − D₀ − z D₁`
 //! with the feed-through `D₀ = F_g B_in`, `D₁ = F₊ B_in` (`B_in = A⁻¹[E_v,
 //! E_s]`, `F_g = F₊M_a + F₋`), which the aeroelastic stage folds into its
 //! structural blocks.
 
-use faer::linalg::solvers::Solve;
+use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{Mat, c64};
 
 use crate::error::{Error, Result};
 
-use super::operator::{LatticeMap, WakeLayout, modal_pair};
-use super::wake::wake_coefficients;
+use super::operator::{AeroOperator, LatticeSystem, WakeLayout, modal_pair};
+use super::wake::for_each_coefficient;
 
 /// A real matrix as a complex one.
 pub(crate) fn to_complex(m: &Mat<f64>) -> Mat<c64> {
@@ -56,11 +68,17 @@ pub struct LatticeTransfer {
     strips: Vec<(usize, usize)>,
     /// α of the last wake element.
     relaxation: f64,
-    /// `[S J; F₊J; F₋J]` ((n_s + 2R) × n_w, column-major), column e for
-    /// wake element e.
+    /// `[S J; W]` ((n_s + R) × n_w, column-major with `z_stride` entries
+    /// per column, the padding zero), column e for wake element e (module
+    /// doc).
     Z: Vec<f64>,
-    /// Rows of Z, n_s + 2R.
+    /// Rows of Z, n_s + R.
     z_rows: usize,
+    /// Entries per column of Z: `z_rows` rounded up to a multiple of
+    /// [`LANE_PAD`].
+    z_stride: usize,
+    /// `F₊J_1` per strip (R × n_s): the first wake element's output.
+    FJ1: Mat<f64>,
     /// `S X` (n_s × 2R).
     SX: Mat<f64>,
     /// `F₊X` (R × 2R).
@@ -75,22 +93,120 @@ pub struct LatticeTransfer {
     pub D1: Mat<f64>,
 }
 
-/// `[a; b; c]` (same column count) as one column-major array.
-fn stack_columns(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>) -> Vec<f64> {
-    let mut out = Vec::with_capacity((a.nrows() + b.nrows() + c.nrows()) * a.ncols());
+/// Columns of [`LatticeTransfer`]'s Z are padded to a multiple of this
+/// many entries, the widest SIMD register in f64 lanes, so that
+/// [`StripSums`] needs no tail.
+const LANE_PAD: usize = 8;
+
+/// `[a; b]` (same column count) as one column-major array with `stride`
+/// entries per column (zero padding).
+fn stack_columns(a: &Mat<f64>, b: &Mat<f64>, stride: usize) -> Vec<f64> {
+    let mut out = vec![0.0; stride * a.ncols()];
     for e in 0..a.ncols() {
-        for m in [a, b, c] {
-            out.extend((0..m.nrows()).map(|i| m[(i, e)]));
+        let col = &mut out[e * stride..];
+        for i in 0..a.nrows() {
+            col[i] = a[(i, e)];
+        }
+        for i in 0..b.nrows() {
+            col[a.nrows() + i] = b[(i, e)];
         }
     }
     out
 }
 
-/// Whether the layout tiles the operator's state (each strip's wing in the
+/// `z_rows` rounded up to a multiple of [`LANE_PAD`].
+fn padded(z_rows: usize) -> usize {
+    z_rows.div_ceil(LANE_PAD) * LANE_PAD
+}
+
+/// The output rows W of the wake columns (module doc): from `F₊J`, `F₋J`
+/// (R × n_w) and the strips' `(first column, N)`, `W_k = F₋J_k + F₊J_{k+1}`
+/// (k < N), `W_N = F₋J_N + αF₊J_N`; and `F₊J_1` per strip (R × n_s).
+fn output_rows(
+    FJp: &Mat<f64>,
+    FJm: &Mat<f64>,
+    strips: &[(usize, usize)],
+    alpha: f64,
+) -> (Mat<f64>, Mat<f64>) {
+    let mut W = FJm.clone();
+    for &(col0, nk) in strips {
+        for k in 0..nk {
+            let (e, next) = (col0 + k, if k + 1 < nk { 1.0 } else { alpha });
+            let from = if k + 1 < nk { e + 1 } else { e };
+            for i in 0..W.nrows() {
+                W[(i, e)] += next * FJp[(i, from)];
+            }
+        }
+    }
+    let FJ1 = Mat::<f64>::from_fn(FJp.nrows(), strips.len(), |i, s| FJp[(i, strips[s].0)]);
+    (W, FJ1)
+}
+
+/// One strip's wake columns weighted by its coefficients:
+/// `out[j · stride + r] = Σ_k coef[k][j] · cols[k · stride + r]` for
+/// j = 0 … 3 (Re c_k, Im c_k, Re dc_k/dz, Im dc_k/dz), vectorised over the
+/// rows r with the instruction set of the running CPU (pulp: AVX2 with FMA
+/// where present, scalar otherwise). `stride` is a multiple of
+/// [`LANE_PAD`].
+struct StripSums<'a> {
+    cols: &'a [f64],
+    stride: usize,
+    coef: &'a [[f64; 4]],
+    out: &'a mut [f64],
+}
+
+impl pulp::WithSimd for StripSums<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, simd: S) {
+        let StripSums {
+            cols,
+            stride,
+            coef,
+            out,
+        } = self;
+        let (chunks, _) = S::as_simd_f64s(&cols[..coef.len() * stride]);
+        let (outc, _) = S::as_mut_simd_f64s(&mut out[..4 * stride]);
+        let per_col = outc.len() / 4;
+        let zero = simd.splat_f64s(0.0);
+        // Two row chunks at a time: eight independent FMA chains.
+        let mut i = 0;
+        while i + 1 < per_col {
+            let (mut a, mut b) = ([zero; 4], [zero; 4]);
+            for (k, c) in coef.iter().enumerate() {
+                let (x, y) = (chunks[k * per_col + i], chunks[k * per_col + i + 1]);
+                for j in 0..4 {
+                    let cj = simd.splat_f64s(c[j]);
+                    a[j] = simd.mul_add_e_f64s(cj, x, a[j]);
+                    b[j] = simd.mul_add_e_f64s(cj, y, b[j]);
+                }
+            }
+            for j in 0..4 {
+                outc[j * per_col + i] = a[j];
+                outc[j * per_col + i + 1] = b[j];
+            }
+            i += 2;
+        }
+        if i < per_col {
+            let mut a = [zero; 4];
+            for (k, c) in coef.iter().enumerate() {
+                let x = chunks[k * per_col + i];
+                for j in 0..4 {
+                    a[j] = simd.mul_add_e_f64s(simd.splat_f64s(c[j]), x, a[j]);
+                }
+            }
+            for j in 0..4 {
+                outc[j * per_col + i] = a[j];
+            }
+        }
+    }
+}
+
+/// Whether the layout tiles the lattice's state (each strip's wing in the
 /// wing, its wake contiguous after the wing, strip by strip); the reason if
 /// not. The rows themselves are the lattice's own ([`WakeLayout`]).
-fn check_layout(map: &LatticeMap, w: &WakeLayout) -> std::result::Result<(), String> {
-    let n = map.operator.A.nrows();
+fn check_layout(n: usize, w: &WakeLayout) -> std::result::Result<(), String> {
     let m = w.n_wing;
     let mut next = m;
     for (s, st) in w.strips.iter().enumerate() {
@@ -105,39 +221,115 @@ fn check_layout(map: &LatticeMap, w: &WakeLayout) -> std::result::Result<(), Str
     Ok(())
 }
 
+/// Solves with the lattice's \[A\] through its wake rows, O(M²) per
+/// column after one O(M³) factorisation: `A y = r` is
+///
+/// ```text
+///   A_red y_wing = r_wing − K_wk r_wake,   A_red = K_ww − Σ_s K_{:,w1(s)} 1_sᵀ,
+///   y_w1(s) = r_w1(s) − T_s(y_wing),       y_wk = r_wk  (k ≥ 2),
+/// ```
+///
+/// from the shedding row `Γ_w1 + T_s = r_w1` and the unit convection
+/// rows of \[A\] (Eq. 12).
+struct WakeSolve<'a> {
+    sys: &'a LatticeSystem,
+    lu: PartialPivLu<f64>,
+}
+
+impl<'a> WakeSolve<'a> {
+    fn new(sys: &'a LatticeSystem) -> Self {
+        let w = &sys.layout;
+        let m = w.n_wing;
+        let K = &sys.influence;
+        let mut Ared = K.subcols(0, m).to_owned();
+        for st in &w.strips {
+            for j in st.wing.clone() {
+                for i in 0..m {
+                    Ared[(i, j)] -= K[(i, st.first_wake)];
+                }
+            }
+        }
+        WakeSolve {
+            sys,
+            lu: Ared.partial_piv_lu(),
+        }
+    }
+
+    /// `A⁻¹ r` (r: n × c).
+    fn solve(&self, r: &Mat<f64>) -> Mat<f64> {
+        let w = &self.sys.layout;
+        let (m, n) = (w.n_wing, r.nrows());
+        let K = &self.sys.influence;
+        let mut wing = r.subrows(0, m) - K.subcols(m, n - m) * r.subrows(m, n - m);
+        self.lu.solve_in_place(wing.as_mut());
+        let mut y = r.clone();
+        y.subrows_mut(0, m).copy_from(&wing);
+        for st in &w.strips {
+            for c in 0..r.ncols() {
+                let t: f64 = st.wing.clone().map(|i| wing[(i, c)]).sum();
+                y[(st.first_wake, c)] -= t;
+            }
+        }
+        y
+    }
+
+    /// `B y` (y: n × c) from the wake rows of \[B\] (Eq. 12: wing rows
+    /// zero; `−T_s` on the shedding row, `−Γ_w(k−1)` on convection rows,
+    /// `−αΓ_wN` on the last).
+    fn b_times(&self, y: &Mat<f64>) -> Mat<f64> {
+        let w = &self.sys.layout;
+        let mut out = Mat::<f64>::zeros(y.nrows(), y.ncols());
+        for st in &w.strips {
+            let (w1, N) = (st.first_wake, st.n_wake);
+            for c in 0..y.ncols() {
+                let t: f64 = st.wing.clone().map(|i| y[(i, c)]).sum();
+                out[(w1, c)] = -t;
+                for k in 1..N {
+                    out[(w1 + k, c)] = -y[(w1 + k - 1, c)];
+                }
+                out[(w1 + N - 1, c)] -= w.relaxation * y[(w1 + N - 1, c)];
+            }
+        }
+        out
+    }
+}
+
 impl LatticeTransfer {
-    /// Eliminate the wake of the lattice in `map` (needs its delay-line
-    /// layout, [`WakeLayout`]): one LU of the wing block K_ww (M × M) and the products of
-    /// the module doc.
+    /// Eliminate the wake of an operator that carries its delay-line
+    /// layout ([`LatticeSystem::from_operator`], then [`LatticeTransfer::new`]).
+    pub fn from_operator(op: &AeroOperator) -> Result<Self> {
+        Self::new(&LatticeSystem::from_operator(op)?)
+    }
+
+    /// Eliminate the wake of the lattice `sys`: one LU of the wing block
+    /// K_ww (M × M) and the products of the module doc; the feed-through
+    /// from `B_in = A⁻¹[E_v, E_s]` and `M_a B_in = −A⁻¹ B B_in` through the
+    /// wake rows ([`WakeSolve`], one more M × M factorisation), never the
+    /// n × n `A⁻¹B`.
     ///
-    /// Errors: [`Error::Input`] if the operator carries no layout or its
-    /// wake rows are not that layout's delay line; [`Error::Singular`] for a
-    /// singular K_ww.
-    pub fn new(map: &LatticeMap) -> Result<Self> {
-        let op = &map.operator;
-        let w = op.wake.as_ref().ok_or_else(|| {
-            Error::input(
-                "aero operator",
-                "no wake layout (an operator not built from a lattice has no delay line to eliminate)",
-            )
-        })?;
-        check_layout(map, w).map_err(|why| Error::input("aero operator", why))?;
-        let (n, m) = (op.A.nrows(), w.n_wing);
+    /// Errors: [`Error::Input`] if the layout does not tile the lattice's
+    /// state; [`Error::Singular`] for a singular K_ww or A.
+    pub fn new(sys: &LatticeSystem) -> Result<Self> {
+        let w = &sys.layout;
+        let n = sys.n_gamma();
+        check_layout(n, w).map_err(|why| Error::input("aero operator", why))?;
+        let m = w.n_wing;
         let nw = n - m;
         let ns = w.strips.len();
-        let R = op.E_velocity.ncols();
-        let Kww = op.A.submatrix(0, 0, m, m).to_owned();
+        let R = sys.n_modes();
+        let Kww = sys.influence.subcols(0, m).to_owned();
         let lu = Kww.partial_piv_lu();
-        let mut J = op.A.submatrix(0, m, m, nw).to_owned();
+        let mut J = sys.influence.subcols(m, nw).to_owned();
         lu.solve_in_place(J.as_mut());
-        // [E_v, E_s] on the wing rows: the inputs u = (ν̇, Uν).
-        let E = Mat::<f64>::from_fn(m, 2 * R, |i, j| {
+        // [E_v, E_s] (n × 2R): the inputs u = (ν̇, Uν).
+        let Ein = Mat::<f64>::from_fn(n, 2 * R, |i, j| {
             if j < R {
-                op.E_velocity[(i, j)]
+                sys.E_velocity[(i, j)]
             } else {
-                op.E_slope[(i, j - R)]
+                sys.E_slope[(i, j - R)]
             }
         });
+        let E = Ein.subrows(0, m).to_owned();
         let mut X = E.clone();
         lu.solve_in_place(X.as_mut());
         let finite =
@@ -150,6 +342,14 @@ impl LatticeTransfer {
                 what: "wing influence block K_ww of Eq. (12)".into(),
             });
         }
+        let a = WakeSolve::new(sys);
+        let Bin = a.solve(&Ein);
+        let MaBin = -a.solve(&a.b_times(&Bin));
+        if !(finite(&Bin) && finite(&MaBin)) {
+            return Err(Error::Singular {
+                what: "lattice matrix A of Eq. (14)".into(),
+            });
+        }
         let strip_sum = |M: &Mat<f64>| {
             Mat::<f64>::from_fn(ns, M.ncols(), |s, j| {
                 w.strips[s].wing.clone().map(|i| M[(i, j)]).sum()
@@ -157,30 +357,31 @@ impl LatticeTransfer {
         };
         let SJ = strip_sum(&J);
         let SX = strip_sum(&X);
-        let Fp = op.F_next.subcols(0, m);
-        let Fm = op.F_prev.subcols(0, m);
-        let FJp = Fp * &J;
-        let FJm = Fm * &J;
-        let Z = stack_columns(&SJ, &FJp, &FJm);
-        let Bin = map.input_map();
+        let Fp = sys.F_next.subcols(0, m);
+        let Fm = sys.F_prev.subcols(0, m);
+        let strips: Vec<(usize, usize)> = w
+            .strips
+            .iter()
+            .map(|st| (st.first_wake - m, st.n_wake))
+            .collect();
+        let (W, FJ1) = output_rows(&(Fp * &J), &(Fm * &J), &strips, w.relaxation);
+        let z_stride = padded(ns + R);
         Ok(LatticeTransfer {
-            panel_length: map.panel_length,
+            panel_length: sys.panel_length,
             n_wing: m,
             n_wake: nw,
-            strips: w
-                .strips
-                .iter()
-                .map(|st| (st.first_wake - m, st.n_wake))
-                .collect(),
+            strips,
             relaxation: w.relaxation,
-            Z,
-            z_rows: ns + 2 * R,
+            Z: stack_columns(&SJ, &W, z_stride),
+            z_rows: ns + R,
+            z_stride,
+            FJ1,
             SXc: to_complex(&SX),
             SX,
             PXp: Fp * &X,
             PXm: Fm * &X,
-            D0: &map.Fg * &Bin,
-            D1: &op.F_next * &Bin,
+            D0: &sys.F_next * &MaBin + &sys.F_prev * &Bin,
+            D1: &sys.F_next * &Bin,
         })
     }
 
@@ -198,11 +399,13 @@ impl LatticeTransfer {
         let R = T.ncols();
         let TT = modal_pair(T);
         let Tt = T.transpose();
-        let rows = self.z_rows;
+        let (rows, stride) = (self.z_rows, self.z_stride);
         let part = |r0: usize, nr: usize| {
-            Mat::<f64>::from_fn(nr, self.n_wake, |i, e| self.Z[e * rows + r0 + i])
+            Mat::<f64>::from_fn(nr, self.n_wake, |i, e| self.Z[e * stride + r0 + i])
         };
-        let Z = stack_columns(&part(0, ns), &(Tt * part(ns, N)), &(Tt * part(ns + N, N)));
+        debug_assert_eq!(rows, ns + N);
+        let z_stride = padded(ns + R);
+        let Z = stack_columns(&part(0, ns), &(Tt * part(ns, N)), z_stride);
         Ok(LatticeTransfer {
             panel_length: self.panel_length,
             n_wing: self.n_wing,
@@ -210,7 +413,9 @@ impl LatticeTransfer {
             strips: self.strips.clone(),
             relaxation: self.relaxation,
             Z,
-            z_rows: ns + 2 * R,
+            z_rows: ns + R,
+            z_stride,
+            FJ1: Tt * &self.FJ1,
             SXc: to_complex(&(&self.SX * &TT)),
             SX: &self.SX * &TT,
             PXp: Tt * &self.PXp * &TT,
@@ -229,37 +434,29 @@ impl LatticeTransfer {
     fn full_transfer(&self, z: c64) -> (Mat<c64>, Mat<c64>) {
         let ns = self.strips.len();
         let R = self.D0.nrows();
-        let rows = self.z_rows;
+        let (rows, stride) = (self.z_rows, self.z_stride);
         let one = c64::new(1.0, 0.0);
-        // [S V; F₊V; F₋V] and its z-derivative, column s from strip s
-        // (real and imaginary parts accumulated apart: c_k times real columns).
+        // [S V; zF₊V + F₋V] and its z-derivative, column s from strip s.
         let mut V = Mat::<c64>::zeros(rows, ns);
         let mut Vd = Mat::<c64>::zeros(rows, ns);
-        let mut acc = vec![0.0; 4 * rows];
+        let longest = self.strips.iter().map(|s| s.1).max().unwrap_or(0);
+        let mut coef: Vec<[f64; 4]> = Vec::with_capacity(longest);
+        let mut out = vec![0.0; 4 * stride];
+        let arch = pulp::Arch::new();
         for (s, &(col0, nk)) in self.strips.iter().enumerate() {
-            acc.fill(0.0);
-            let (vr, rest) = acc.split_at_mut(rows);
-            let (vi, rest) = rest.split_at_mut(rows);
-            let (dr, di) = rest.split_at_mut(rows);
-            for (k, (c, cd)) in wake_coefficients(z, nk, self.relaxation)
-                .into_iter()
-                .enumerate()
-            {
-                let col = &self.Z[(col0 + k) * rows..(col0 + k + 1) * rows];
-                let sums = vr
-                    .iter_mut()
-                    .zip(vi.iter_mut())
-                    .zip(dr.iter_mut().zip(di.iter_mut()));
-                for (((a, b), (d, e)), &x) in sums.zip(col) {
-                    *a += c.re * x;
-                    *b += c.im * x;
-                    *d += cd.re * x;
-                    *e += cd.im * x;
-                }
-            }
+            coef.clear();
+            for_each_coefficient(z, nk, self.relaxation, |_, c, cd| {
+                coef.push([c.re, c.im, cd.re, cd.im]);
+            });
+            arch.dispatch(StripSums {
+                cols: &self.Z[col0 * stride..(col0 + nk) * stride],
+                stride,
+                coef: &coef,
+                out: &mut out,
+            });
             for i in 0..rows {
-                V[(i, s)] = c64::new(vr[i], vi[i]);
-                Vd[(i, s)] = c64::new(dr[i], di[i]);
+                V[(i, s)] = c64::new(out[i], out[stride + i]);
+                Vd[(i, s)] = c64::new(out[2 * stride + i], out[3 * stride + i]);
             }
         }
         let C = Mat::<c64>::from_fn(
@@ -273,10 +470,9 @@ impl LatticeTransfer {
         let SVd = Vd.subrows(0, ns).to_owned();
         let Y = lu.solve(&self.SXc);
         let Yd = -lu.solve(&SVd * &Y);
-        let (Fp, Fm) = (V.subrows(ns, R), V.subrows(ns + R, R));
-        let (Fpd, Fmd) = (Vd.subrows(ns, R), Vd.subrows(ns + R, R));
-        let A1 = Mat::<c64>::from_fn(R, ns, |i, j| z * Fp[(i, j)] + Fm[(i, j)]);
-        let A1d = Mat::<c64>::from_fn(R, ns, |i, j| Fp[(i, j)] + z * Fpd[(i, j)] + Fmd[(i, j)]);
+        // zF₊V + F₋V = (1 − z) F₊J_1 + Σ c_k W_k (module doc).
+        let A1 = Mat::<c64>::from_fn(R, ns, |i, j| (one - z) * self.FJ1[(i, j)] + V[(ns + i, j)]);
+        let A1d = Mat::<c64>::from_fn(R, ns, |i, j| Vd[(ns + i, j)] - self.FJ1[(i, j)]);
         let AY = &A1 * &Y;
         let AdY = &A1d * &Y;
         let AYd = &A1 * &Yd;
@@ -310,7 +506,7 @@ impl LatticeTransfer {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::aero::operator::{AeroOperator, WakeStrip};
+    use crate::aero::operator::{LatticeMap, WakeStrip};
 
     /// A small lattice-shaped operator: strips of 3 and 2 wing elements with
     /// wakes of 4 and 1 elements (the N = 1 special case), random influence
@@ -389,7 +585,7 @@ pub(crate) mod tests {
     fn eliminated_wake_matches_dense_lattice() {
         let pre = LatticeMap::new(&delay_line_operator()).unwrap();
         let T = Mat::<f64>::from_fn(2, 2, |i, j| [[0.8, 0.3], [-0.2, 1.1]][i][j]);
-        let exact = LatticeTransfer::new(&pre).unwrap();
+        let exact = LatticeTransfer::from_operator(&delay_line_operator()).unwrap();
         for (x, p) in [
             (exact.clone(), pre.clone()),
             (exact.project(&T).unwrap(), pre.project(&T).unwrap()),
@@ -422,9 +618,9 @@ pub(crate) mod tests {
         if let Some(w) = op.wake.as_mut() {
             w.strips[1].n_wake += 1;
         }
-        let err = LatticeTransfer::new(&LatticeMap::new(&op).unwrap()).unwrap_err();
+        let err = LatticeTransfer::from_operator(&op).unwrap_err();
         assert!(err.to_string().contains("states"), "{err}");
         op.wake = None;
-        assert!(LatticeTransfer::new(&LatticeMap::new(&op).unwrap()).is_err());
+        assert!(LatticeTransfer::from_operator(&op).is_err());
     }
 }

@@ -45,6 +45,7 @@ use crate::error::{Error, Result};
 
 use super::AeroModel;
 use super::lattice::{Lattice, SamplePoints};
+use super::operator::{LatticeSystem, WakeLayout};
 
 /// Mode shapes sampled at the lattice points, for the system modes (or any
 /// set of R modes), in each element's component frame. Index `[r][j]`, mode r,
@@ -218,32 +219,47 @@ impl AeroModel {
     /// Assemble \[A\], \[B\], \[E\], P1, P2 and W for the sampled modes.
     pub fn discrete_system(&self, samples: &ModalSamples) -> Result<DiscreteSystem> {
         let lat = &self.lattice;
+        let (e_dot, e_slope, w_vortex) = self.modal_inputs(samples)?;
+        let (a, b) = WakeLayout::of(lat).matrices(&self.influence);
+        let (p2, p1) = pressure_maps(lat);
+        Ok(DiscreteSystem {
+            a,
+            b,
+            e_dot,
+            e_slope,
+            p2,
+            p1,
+            w_vortex,
+            dx: lat.dx,
+        })
+    }
+
+    /// The lattice in the sampled modes without its n × n matrices
+    /// ([`LatticeSystem`]): K, \[E\] and F± = W P2, W P1 of Eq. (18), the
+    /// wake layout.
+    pub fn lattice_system(&self, samples: &ModalSamples) -> Result<LatticeSystem> {
+        let lat = &self.lattice;
+        let (e_dot, e_slope, w_vortex) = self.modal_inputs(samples)?;
+        let (p2, p1) = pressure_maps(lat);
+        Ok(LatticeSystem {
+            panel_length: lat.dx,
+            influence: self.influence.clone(),
+            E_velocity: e_dot,
+            E_slope: e_slope,
+            F_next: &w_vortex * &p2,
+            F_prev: &w_vortex * &p1,
+            layout: WakeLayout::of(lat),
+        })
+    }
+
+    /// E_dot, E_slope (n × R, zero wake rows) and W (R × M) of the sampled
+    /// modes (Eqs. 13, 18).
+    fn modal_inputs(&self, samples: &ModalSamples) -> Result<(Mat<f64>, Mat<f64>, Mat<f64>)> {
+        let lat = &self.lattice;
         let m = lat.n_wing();
         let n = lat.n_state();
         samples.check(m)?;
         let r = samples.n_modes();
-        let alpha = lat.wake_relaxation;
-        let mut a = Mat::<f64>::zeros(n, n);
-        let mut b = Mat::<f64>::zeros(n, n);
-        for j in 0..n {
-            for i in 0..m {
-                a[(i, j)] = self.influence[(i, j)];
-            }
-        }
-        for st in &lat.strips {
-            let w1 = st.first_wake;
-            a[(w1, w1)] = 1.0;
-            for j in st.wing() {
-                a[(w1, j)] = 1.0;
-                b[(w1, j)] = -1.0;
-            }
-            for k in 1..st.n_wake {
-                a[(w1 + k, w1 + k)] = 1.0;
-                b[(w1 + k, w1 + k - 1)] = -1.0;
-            }
-            let last = w1 + st.n_wake - 1;
-            b[(last, last)] -= alpha;
-        }
         let e_dot = Mat::from_fn(
             n,
             r,
@@ -258,18 +274,8 @@ impl AeroModel {
                 0.0
             }
         });
-        let (p2, p1) = pressure_maps(lat);
         let w_vortex = Mat::from_fn(r, m, |k, j| samples.w_vortex[k][j]);
-        Ok(DiscreteSystem {
-            a,
-            b,
-            e_dot,
-            e_slope,
-            p2,
-            p1,
-            w_vortex,
-            dx: lat.dx,
-        })
+        Ok((e_dot, e_slope, w_vortex))
     }
 
     /// A time marcher started from rest (all Γ = 0).

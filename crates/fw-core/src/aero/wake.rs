@@ -21,26 +21,32 @@ use faer::c64;
 /// `(c_k(z), dc_k/dz)` for k = 1 … N of a strip with `n_wake` = N ≥ 1 wake
 /// elements and last-element relaxation `alpha` = α (module doc).
 pub fn wake_coefficients(z: c64, n_wake: usize, alpha: f64) -> Vec<(c64, c64)> {
+    let mut out = Vec::with_capacity(n_wake);
+    for_each_coefficient(z, n_wake, alpha, |_, c, cd| out.push((c, cd)));
+    out
+}
+
+/// `f(k − 1, c_k(z), dc_k/dz)` for k = 1 … N in order (module doc), without
+/// collecting them.
+pub fn for_each_coefficient(z: c64, n_wake: usize, alpha: f64, mut f: impl FnMut(usize, c64, c64)) {
     let one = c64::new(1.0, 0.0);
     let alpha = c64::new(alpha, 0.0);
     let (wz, wa) = (one / z, one / (z - alpha));
-    let mut out = Vec::with_capacity(n_wake);
     if n_wake == 0 {
-        return out;
+        return;
     }
     let (mut c, mut cd) = if n_wake == 1 {
         (-(z - one) * wa, -(one - alpha) * wa * wa)
     } else {
         (-(z - one) * wz, -wz * wz)
     };
-    out.push((c, cd));
+    f(0, c, cd);
     for k in 1..n_wake {
         let w = if k + 1 == n_wake { wa } else { wz };
         cd = cd * w - c * w * w;
         c *= w;
-        out.push((c, cd));
+        f(k, c, cd);
     }
-    out
 }
 
 #[cfg(test)]

@@ -32,14 +32,15 @@ use faer::c64;
 
 use crate::error::{Error, Result};
 
-use crate::aero::LatticeTransfer;
+use crate::aero::{DenseLattice, LatticeTransfer};
 use crate::report::SweepResult;
 
 use super::Solver;
 use super::condensed::{self, BranchRoot, Condensed, mac};
 use super::crossings::{check_speeds, divergence_point, finish, flutter_points};
 use super::dense::{FullOrder, RootSource, roots_of};
-use super::structure::StructuralBlocks;
+use super::discretize::Scheme;
+use super::structure::{StructuralBlocks, Structure};
 use super::tracking::{Roots, TrackParams, assign};
 
 /// Newton from a set of guesses at one continuation point (`None` where it failed).
@@ -64,16 +65,38 @@ const CORRECTION_STEPS: usize = 8;
 pub struct FastOrder<'a> {
     /// The lattice transfer function (wake eliminated).
     pub aero: &'a LatticeTransfer,
-    /// The same model densely (deepest bisection level).
-    pub full: FullOrder<'a>,
+    /// The same lattice densely (deepest bisection level), built on first
+    /// use.
+    pub dense: &'a DenseLattice,
+    /// The structural model.
+    pub structure: &'a Structure,
+    /// Air density ρ [kg/m³].
+    pub density: f64,
+    /// Structural time discretisation.
+    pub scheme: Scheme,
 }
 
 impl FastOrder<'_> {
+    /// The dense full-order model (its one-step map built now if not yet).
+    pub fn full(&self) -> Result<FullOrder<'_>> {
+        Ok(FullOrder {
+            lattice: self.dense.get()?,
+            structure: self.structure,
+            density: self.density,
+            scheme: self.scheme,
+        })
+    }
+
     /// The condensed system at `speed` [m/s] with the density scaled by
     /// `air` ∈ [0, 1].
     pub fn condensed(&self, speed: f64, air: f64) -> Result<Condensed<'_>> {
-        let f = &self.full;
-        let c = condensed::coupling(self.aero, f.structure, speed, air * f.density, f.scheme)?;
+        let c = condensed::coupling(
+            self.aero,
+            self.structure,
+            speed,
+            air * self.density,
+            self.scheme,
+        )?;
         Ok(Condensed::new(self.aero, c))
     }
 
@@ -97,9 +120,8 @@ impl FastOrder<'_> {
     /// lattice's and the structure's, and the branches start from the
     /// latter (Φ of the structural step, 2R × 2R).
     pub fn no_air(&self, speed: f64) -> Result<Roots> {
-        let f = &self.full;
         let dt = self.aero.panel_length / speed;
-        let blocks = StructuralBlocks::new(f.structure, dt, 0.0, f.scheme);
+        let blocks = StructuralBlocks::new(self.structure, dt, 0.0, self.scheme);
         roots_of(&blocks.phi, speed, dt, "the structural step")
     }
 
@@ -139,7 +161,7 @@ impl FastOrder<'_> {
             Ok(None) | Err(Error::Numerical { .. }) => {}
             Err(other) => return Err(other),
         }
-        assign_dense(&self.full, speed, air, pred)
+        assign_dense(&self.full()?, speed, air, pred)
     }
 }
 

@@ -27,7 +27,7 @@
 //! - [`pk`]: the p-k method ([`Method::Pk`], Nastran's SOL 145 PK) on the
 //!   lattice GAFs.
 
-use crate::aero::{LatticeMap, LatticeTransfer};
+use crate::aero::{DenseLattice, LatticeTransfer};
 use crate::case::ranges;
 use crate::error::{Error, Result};
 use crate::report::SweepResult;
@@ -102,11 +102,11 @@ pub use dense::sweep_full;
 /// The fast sweep: branches continued by Newton on the full-order lattice
 /// through its transfer function `aero` ([`continuation`]), so every root
 /// is the full-order one to the Newton tolerance; the dense full-order
-/// solve (`lattice`) only where the continuation's local searches cannot
-/// decide.
+/// solve (`dense`, built then) only where the continuation's local searches
+/// cannot decide.
 #[allow(clippy::too_many_arguments)]
 pub fn sweep_fast(
-    lattice: &LatticeMap,
+    dense: &DenseLattice,
     aero: &LatticeTransfer,
     structure: &Structure,
     density: f64,
@@ -115,21 +115,13 @@ pub fn sweep_fast(
     params: &TrackParams,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<SweepResult> {
-    check_sweep(
-        "flow.speeds",
-        structure,
-        lattice.panel_length,
-        density,
-        speeds,
-    )?;
+    check_sweep("flow.speeds", structure, aero.panel_length, density, speeds)?;
     let solver = FastOrder {
         aero,
-        full: FullOrder {
-            lattice,
-            structure,
-            density,
-            scheme,
-        },
+        dense,
+        structure,
+        density,
+        scheme,
     };
     let mut r = continuation::sweep_continued(
         &solver,

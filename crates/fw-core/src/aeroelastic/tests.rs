@@ -160,7 +160,7 @@ fn unresolved_mode_is_an_input_error() {
 #[test]
 fn condensed_roots_match_dense_map() {
     let map = LatticeMap::new(&delay_line_operator()).unwrap();
-    let aero = LatticeTransfer::new(&map).unwrap();
+    let aero = LatticeTransfer::from_operator(&delay_line_operator()).unwrap();
     let st = structure();
     let (speed, rho) = (20.0, 1.2);
     let dt = map.dt(speed);

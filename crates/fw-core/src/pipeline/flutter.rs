@@ -1,7 +1,9 @@
 //! Pipeline of the flutter sweep: case → component modes → system modes →
 //! lattice → Eq. (20) → sweep. Only plain data flows between the stages.
 
-use crate::aero::{AeroModel, AeroOperator, LatticeMap, LatticeTransfer, sample_modes};
+use std::sync::Arc;
+
+use crate::aero::{AeroModel, DenseLattice, LatticeTransfer, sample_modes};
 use crate::aeroelastic::{self, Pencil, Scheme, Solver, Structure, TrackParams};
 use crate::case::Case;
 use crate::coupling::SystemModes;
@@ -15,15 +17,17 @@ use crate::structure::PlateModes;
 pub struct AeroBasis {
     /// Offsets of each component's block in q.
     pub offsets: Vec<usize>,
-    /// The lattice's one-step map and its products in q.
-    pub lattice: LatticeMap,
+    /// The lattice's one-step map in q, built on first use (the dense
+    /// path, or the fast path's deepest fallback).
+    pub lattice: Arc<DenseLattice>,
     /// The lattice transfer function in q (`Solver::Fast`), if built.
     pub transfer: Option<LatticeTransfer>,
 }
 
-/// Build the lattice of `case` and its operator in component-mode
-/// coordinates; with `solver == Fast` also its transfer function with the
-/// wake eliminated.
+/// Build the lattice of `case` in component-mode coordinates (its
+/// influence rows, inputs and forces, [`crate::aero::LatticeSystem`]); with `solver ==
+/// Fast` also its transfer function with the wake eliminated. The dense
+/// one-step map (`A⁻¹B`, O(n³)) is left to first use.
 pub fn aero_basis(
     case: &Case,
     component_modes: &[PlateModes],
@@ -38,15 +42,14 @@ pub fn aero_basis(
     aero.lattice.check_dense_memory()?;
     let identity = faer::Mat::<f64>::identity(n, n);
     let samples = sample_modes(&aero.lattice, component_modes, &offsets, &identity)?;
-    let disc = aero.discrete_system(&samples)?;
-    let lattice = LatticeMap::new(&AeroOperator::new(&disc, &aero.lattice))?;
+    let system = aero.lattice_system(&samples)?;
     let transfer = match solver {
-        Solver::Fast => Some(LatticeTransfer::new(&lattice)?),
+        Solver::Fast => Some(LatticeTransfer::new(&system)?),
         Solver::Full => None,
     };
     Ok(AeroBasis {
         offsets,
-        lattice,
+        lattice: Arc::new(DenseLattice::new(system)),
         transfer,
     })
 }
@@ -55,8 +58,9 @@ pub fn aero_basis(
 pub struct FlutterModel {
     /// The truncated structural model (Eq. 10).
     pub structure: Structure,
-    /// The lattice's one-step map in the R system modes.
-    pub lattice: LatticeMap,
+    /// The lattice's one-step map in the R system modes, built on first
+    /// use.
+    pub lattice: DenseLattice,
     /// The lattice transfer function in the R system modes, if built.
     pub transfer: Option<LatticeTransfer>,
 }
@@ -78,7 +82,7 @@ pub fn flutter_model(case: &Case, system: &SystemModes, basis: &AeroBasis) -> Re
             "system modes and aerodynamic basis use different component modes",
         ));
     }
-    let lattice = basis.lattice.project(&modal.Pi)?;
+    let lattice = DenseLattice::projected(basis.lattice.clone(), &modal.Pi)?;
     let transfer = basis
         .transfer
         .as_ref()
@@ -126,7 +130,15 @@ pub fn sweep_model(
         Some(x) => {
             aeroelastic::sweep_fast(lattice, x, st, density, speeds, scheme, &params, progress)
         }
-        None => aeroelastic::sweep_full(lattice, st, density, speeds, scheme, &params, progress),
+        None => aeroelastic::sweep_full(
+            lattice.get()?,
+            st,
+            density,
+            speeds,
+            scheme,
+            &params,
+            progress,
+        ),
     }
 }
 
@@ -250,7 +262,7 @@ pub fn state_space(case: &Case, speed: f64, scheme: Scheme) -> Result<Pencil> {
     let basis = aero_basis(case, &comps, Solver::Full)?;
     let model = flutter_model(case, &system, &basis)?;
     aeroelastic::pencil(
-        &model.lattice,
+        model.lattice.get()?,
         &model.structure,
         speed,
         case.flow.density,

@@ -124,7 +124,7 @@ pub fn time_model(case: &Case, sensors: &[SensorSpec]) -> Result<TimeModel> {
         .collect::<Result<Vec<_>>>()?;
     Ok(TimeModel {
         structure: model.structure,
-        lattice: model.lattice,
+        lattice: model.lattice.into_map()?,
         hinges: HingeSet {
             rotation: D,
             stiffness,

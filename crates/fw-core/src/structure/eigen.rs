@@ -79,22 +79,49 @@ pub struct EigenSolution {
     pub restarts: usize,
 }
 
-/// y = A x for a sparse (full-storage) matrix.
+/// y = A x for a symmetric sparse matrix stored in full (both triangles,
+/// as K and M are): `y_j = Σ_i A_ij x_i`, one gather over column j each
+/// (no scattered writes).
 pub fn spmv(A: SparseColMatRef<'_, usize, f64>, x: &[f64], y: &mut [f64]) {
-    y.iter_mut().for_each(|v| *v = 0.0);
     let sym = A.symbolic();
-    for (j, &xj) in x.iter().enumerate().take(A.ncols()) {
-        if xj == 0.0 {
-            continue;
-        }
-        for (&i, &a) in sym.row_idx_of_col_raw(j).iter().zip(A.val_of_col(j)) {
-            y[i] += a * xj;
-        }
+    for (j, yj) in y.iter_mut().enumerate().take(A.ncols()) {
+        *yj = sym
+            .row_idx_of_col_raw(j)
+            .iter()
+            .zip(A.val_of_col(j))
+            .map(|(&i, &a)| a * x[i])
+            .sum();
     }
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+/// `aᵀb` with four vector accumulators, vectorised with the instruction set
+/// of the running CPU (pulp: AVX2 with FMA where present, scalar
+/// otherwise); deterministic for a given CPU.
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    struct Dot<'a>(&'a [f64], &'a [f64]);
+    impl pulp::WithSimd for Dot<'_> {
+        type Output = f64;
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, simd: S) -> f64 {
+            let n = self.0.len().min(self.1.len());
+            let (a, at) = S::as_simd_f64s(&self.0[..n]);
+            let (b, bt) = S::as_simd_f64s(&self.1[..n]);
+            let mut acc = [simd.splat_f64s(0.0); 4];
+            let mut i = 0;
+            while i + 4 <= a.len() {
+                for j in 0..4 {
+                    acc[j] = simd.mul_add_e_f64s(a[i + j], b[i + j], acc[j]);
+                }
+                i += 4;
+            }
+            for (x, y) in a[i..].iter().zip(&b[i..]) {
+                acc[0] = simd.mul_add_e_f64s(*x, *y, acc[0]);
+            }
+            let s = simd.add_f64s(simd.add_f64s(acc[0], acc[1]), simd.add_f64s(acc[2], acc[3]));
+            simd.reduce_sum_f64s(s) + at.iter().zip(bt).map(|(x, y)| x * y).sum::<f64>()
+        }
+    }
+    pulp::Arch::new().dispatch(Dot(a, b))
 }
 
 /// Relative residual `|K v − λ M v| / max(|K v|, |λ| |M v|)` of an
