@@ -1,6 +1,8 @@
 """Identical results of two `fw` binaries (issue 20): the JSON of `fw sweep`
-and `fw study` on the duke case and two fold-angle variants, every number
-compared to |a − b| ≤ tol · max(1, |a|) (tol = 1e-10 by default).
+and `fw study` on the duke case, two fold-angle variants, a K_A study, the
+divergent or unstable-below-range cases of issue 16 and a near-rigid hinge,
+every number compared to |a − b| ≤ tol · max(1, |a|) (tol = 1e-10 by
+default).
 
 The speeds, every branch root (damping Re λ [1/s], frequency [Hz]) at
 every grid speed, the flutter points, divergence and critical point must
@@ -24,6 +26,12 @@ RUNS = [
     ("theta_C = 30 deg", ["sweep", "--json", "--set", "C.fold_angle=30"]),
     ("theta_C = 60 deg", ["sweep", "--json", "--set", "C.fold_angle=60"]),
     ("K_A study", ["study", "--json", "--vary", "B.hinge.stiffness=0.1:0.4:0.1"]),
+    # Divergent or unstable below the range (issue 16): a free hinge (a
+    # static root at z = 1), a near-vertical fold, a dense fluid.
+    ("K_B = 0", ["sweep", "--json", "--set", "B.hinge.stiffness=0"]),
+    ("theta_B = 89.99 deg", ["sweep", "--json", "--set", "B.fold_angle=89.99"]),
+    ("rho = 1e3 kg/m^3", ["sweep", "--json", "--set", "flow.density=1e3"]),
+    ("K_A = 1e9 (near rigid)", ["sweep", "--json", "--set", "B.hinge.stiffness=1e9"]),
 ]
 NOT_COMPARED = {"evaluations"}
 
@@ -73,9 +81,9 @@ def main() -> int:
         differences(a, b, "", args.tol, diffs, worst)
         crit = lambda r: r.get("critical") if "critical" in r else None  # noqa: E731
         evals = f"evaluations {a.get('evaluations')} -> {b.get('evaluations')}" if "evaluations" in a else ""
-        print(f"{name:18s} largest scaled difference {worst[0]:.2e}  {evals}")
+        print(f"{name:24s} largest scaled difference {worst[0]:.2e}  {evals}")
         if name != "K_A study":
-            print(f"{'':18s} critical before {crit(a)}\n{'':18s} critical after  {crit(b)}")
+            print(f"{'':24s} critical before {crit(a)}\n{'':24s} critical after  {crit(b)}")
         for d in diffs[:10]:
             print(f"  DIFFERS {d[0]}: {d[1]} vs {d[2]}")
         failed |= bool(diffs)

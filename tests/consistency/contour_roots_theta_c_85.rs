@@ -84,7 +84,9 @@ fn contour_roots_match_dense_eigenvalues() {
         .zip(&centers)
         .map(|(r, c)| (r.as_ref().expect("Newton from the prediction").lambda - c).norm())
         .collect();
-    let (roots, pick) = solver.assign_near(speed, air, &centers, &within).unwrap();
+    let (roots, pick) = solver
+        .assign_near(speed, air, &centers, &within, true)
+        .unwrap();
     let dense_roots = full.roots_with_air(speed, air).unwrap();
     let dense_pick = assign(&centers, &dense_roots).unwrap();
     for b in 0..centers.len() {

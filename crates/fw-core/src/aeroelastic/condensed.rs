@@ -31,8 +31,23 @@
 //!   contour integral;
 //! - [`Condensed::divergent`]: `sign det(I − S) = (−1)^(number of real
 //!   z > 1)` (complex pairs and real z < 1 contribute positive factors);
-//!   the lattice is stable, so `det(I − M_a) > 0` and a real root has
-//!   crossed z = 1 exactly when `det T(1) < 0`.
+//!   the lattice is stable (every eigenvalue of M_a inside the unit
+//!   circle: real ones give `1 − z > 0`, pairs `|1 − z|² > 0`), so
+//!   `det(I − M_a) > 0` and a real root has crossed z = 1 exactly when
+//!   `det T(1) < 0`. M_a is the whole lattice's map, wake included: the
+//!   transfer function eliminates the wake in closed form and its
+//!   feed-through `D₀ = F₊ M_a B_in + F₋ B_in`, `D₁ = F₊ B_in` (`M_a B_in =
+//!   −A⁻¹B B_in`, solved through the wake rows) is the dense map's to
+//!   rounding, so T(1) is. The sign test decides only where det T(1) is
+//!   not rounding: a static mode without stiffness (a free hinge whose
+//!   fold makes no downwash, structural Ω = 0 and no aerodynamic
+//!   stiffness) has the root z = 1 at every speed, and the computed det
+//!   T(1) has either sign there (|z − 1| ≈ 1e-14, moved by any change of
+//!   summation order). A root within [`STATIC_ROOT_TOLERANCE`] of z = 1 —
+//!   Newton's step from z = 1, `1/|tr(T(1)⁻¹T'(1))|`, since `d ln det
+//!   T/dz = tr(T⁻¹T') = Σ 1/(z − z_j) + (regular)` is dominated by the
+//!   nearest root there — is on the divergence boundary and counts as
+//!   divergent: the static stiffness is singular.
 
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
@@ -393,10 +408,17 @@ impl<'a> Condensed<'a> {
         })
     }
 
-    /// Whether an odd number of real roots lies beyond z = 1 (a diverged
-    /// static mode): `det T(1) < 0` (see the module doc).
+    /// Whether the static aeroelastic stiffness has turned singular: an
+    /// odd number of real roots beyond z = 1 (`det T(1) < 0`, see the module
+    /// doc), or a root at z = 1 itself to [`STATIC_ROOT_TOLERANCE`] (a
+    /// static mode without stiffness, such as a free hinge whose fold makes
+    /// no downwash), where the sign of det T(1) is rounding. The distance of
+    /// the nearest root from z = 1 is Newton's step there,
+    /// `|δz| = 1 / |tr(T(1)⁻¹ T'(1))|` (`d ln det T/dz = tr(T⁻¹T')`, the
+    /// pole of the nearest root dominating within |δz| ≪ 1).
     pub fn divergent(&self) -> Result<bool> {
-        let (T, _) = self.t_and_derivative(c64::new(1.0, 0.0));
+        let one = c64::new(1.0, 0.0);
+        let (T, Td) = self.t_and_derivative(one);
         let Tr = Mat::<f64>::from_fn(T.nrows(), T.ncols(), |i, j| T[(i, j)].re);
         let d = Tr.determinant();
         if !d.is_finite() {
@@ -407,8 +429,29 @@ impl<'a> Condensed<'a> {
                 ),
             });
         }
-        Ok(d < 0.0)
+        if d <= 0.0 {
+            return Ok(true);
+        }
+        Ok(static_root_at_one(&T, &Td))
     }
+}
+
+/// Relative distance `|z − 1|` within which a real root counts as at
+/// z = 1 (λ = 0), on the divergence boundary: a thousand times the
+/// rounding of det T near z = 1 in the free-hinge case (a mechanism with
+/// no aerodynamic stiffness, whose exact root z = 1 comes out at
+/// |z − 1| ≈ 1e-14 of either sign), and far below any speed resolution
+/// (λ = (z − 1)/Δt).
+pub const STATIC_ROOT_TOLERANCE: f64 = 1e-11;
+
+/// Whether T has a root within [`STATIC_ROOT_TOLERANCE`] of z = 1, from
+/// T(1) and T'(1): Newton's step `1 / tr(T(1)⁻¹ T'(1))` (non-finite for an
+/// exactly singular T(1)).
+fn static_root_at_one(T: &Mat<c64>, Td: &Mat<c64>) -> bool {
+    let Y = T.partial_piv_lu().solve(Td);
+    let tr: c64 = (0..Y.nrows()).map(|i| Y[(i, i)]).sum();
+    let step = 1.0 / tr.norm();
+    !step.is_finite() || step <= STATIC_ROOT_TOLERANCE
 }
 
 /// Right and left null vectors (unit norm) of a nearly singular T from its

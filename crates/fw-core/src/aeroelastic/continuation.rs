@@ -19,12 +19,16 @@
 //! at the deepest level the roots nearest the predictions are assigned
 //! nearest-first, the dense sweep's rule ([`FastOrder::assign_near`]: local
 //! contour searches, [`assign_local`], the dense solve where they cannot
-//! decide).
+//! decide, or at once for a heavily damped branch whose Newton failed,
+//! which lies among the lattice's real lag roots that a contour can miss).
 //!
 //! Divergent at a speed: `det T(1) < 0`, an odd number of real roots beyond
 //! z = 1 of the whole coupled system, tracked or not (a real root has
-//! crossed z = 1; an unstable pair turning real adds two). Every flutter point carries the estimate
-//! `|Re λ / (∂ Re λ/∂U)|` of its distance from the crossing; where that
+//! crossed z = 1; an unstable pair turning real adds two), or a root at
+//! z = 1 to rounding ([`Condensed::divergent`]); a branch at z = 1 at the
+//! first speed is then one of the critical point's branches. Every flutter
+//! point carries the estimate `|Re λ / (∂ Re λ/∂U)|` of its distance from
+//! the crossing; where that
 //! exceeds [`TrackParams::speed_tolerance`] the point is corrected along
 //! the branch until it does not.
 
@@ -49,7 +53,7 @@ type Solve<'a> = dyn Fn(&[c64]) -> Result<Vec<Option<BranchRoot>>> + 'a;
 type SolveAt<'a> = dyn Fn(f64, &[c64]) -> Result<Vec<Option<BranchRoot>>> + 'a;
 /// The nearest-first assignment at a continuation parameter (see
 /// [`FastOrder::assign_near`]).
-type Assign<'a> = dyn Fn(f64, &[c64], &[f64]) -> Result<(Roots, Vec<usize>)> + 'a;
+type Assign<'a> = dyn Fn(f64, &[c64], &[f64], bool) -> Result<(Roots, Vec<usize>)> + 'a;
 
 /// Smallest MAC between a branch's null vectors at two consecutive
 /// continuation points for the step to count as continuous.
@@ -146,20 +150,24 @@ impl FastOrder<'_> {
     /// contour searches ([`Condensed::contour_roots`], [`assign_local`]);
     /// the dense full-order solve where they cannot settle the choice, or
     /// where a contour passes so near a lattice pole that its integral is
-    /// not finite.
+    /// not finite, or at once unless `local` (a contour misses roots
+    /// coupled to the structure only weakly, [`Condensed::contour_roots`]).
     pub fn assign_near(
         &self,
         speed: f64,
         air: f64,
         pred: &[c64],
         within: &[f64],
+        local: bool,
     ) -> Result<(Roots, Vec<usize>)> {
-        let t = self.condensed(speed, air)?;
-        let disc = |c: c64, r: f64| t.contour_roots(c, r);
-        match assign_local(speed, pred, within, &disc) {
-            Ok(Some(done)) => return Ok(done),
-            Ok(None) | Err(Error::Numerical { .. }) => {}
-            Err(other) => return Err(other),
+        if local {
+            let t = self.condensed(speed, air)?;
+            let disc = |c: c64, r: f64| t.contour_roots(c, r);
+            match assign_local(speed, pred, within, &disc) {
+                Ok(Some(done)) => return Ok(done),
+                Ok(None) | Err(Error::Numerical { .. }) => {}
+                Err(other) => return Err(other),
+            }
         }
         assign_dense(&self.full()?, speed, air, pred)
     }
@@ -313,7 +321,14 @@ fn step(
                 .zip(&scale)
                 .map(|((r, l), s)| r.as_ref().map_or(p.max_jump * s, |r| (r.lambda - l).norm()))
                 .collect();
-            let (roots, pick) = dense(t1, &pred, &within)?;
+            // A heavily damped branch whose Newton failed lies among the
+            // lattice's real lag roots, which the local contours may miss
+            // (weakly coupled): the dense solve assigns it.
+            let local = !sol
+                .iter()
+                .zip(&pred)
+                .any(|(r, l)| r.is_none() && near_real(*l));
+            let (roots, pick) = dense(t1, &pred, &within, local)?;
             with_vectors(solve, t1, &roots, &pick, old)?
         }
     };
@@ -358,7 +373,7 @@ fn root_near(
         return Ok(r);
     }
     *evals += 1;
-    let (roots, pick) = solver.assign_near(speed, 1.0, &[guess], &[guess.norm() + 1.0])?;
+    let (roots, pick) = solver.assign_near(speed, 1.0, &[guess], &[guess.norm() + 1.0], true)?;
     let l = roots.lambda[pick[0]];
     solver
         .newton_roots(speed, 1.0, &[l])?
@@ -508,7 +523,7 @@ pub fn sweep_continued(
     };
     let nb = structural.len();
     let by_air = |a: f64, g: &[c64]| solver.newton_roots(u0, a, g);
-    let dense_air = |a: f64, g: &[c64], w: &[f64]| solver.assign_near(u0, a, g, w);
+    let dense_air = |a: f64, g: &[c64], w: &[f64], l: bool| solver.assign_near(u0, a, g, w, l);
     let partner_air = |a: f64, g: c64, f: c64, rad: f64| solver.neighbour(u0, a, g, f, rad);
     let mut slope = vec![c64::new(0.0, 0.0); nb];
     let n_air = 8;
@@ -531,7 +546,7 @@ pub fn sweep_continued(
         slope = sl;
     }
     let by_speed = |u: f64, g: &[c64]| solver.newton_roots(u, 1.0, g);
-    let dense_speed = |u: f64, g: &[c64], w: &[f64]| solver.assign_near(u, 1.0, g, w);
+    let dense_speed = |u: f64, g: &[c64], w: &[f64], l: bool| solver.assign_near(u, 1.0, g, w, l);
     let partner_speed = |u: f64, g: c64, f: c64, rad: f64| solver.neighbour(u, 1.0, g, f, rad);
     let mut slope = vec![c64::new(0.0, 0.0); nb];
     let mut history = vec![state.lam.clone()];
@@ -609,5 +624,22 @@ pub fn sweep_continued(
         f.frequency_hz = r.lambda.im / (2.0 * std::f64::consts::PI);
         f.error_estimate = est;
     }
-    finish(speeds, &history, flutter, divergence, evals, Solver::Fast)
+    // The branches at z = 1 at the first speed (a static mode without
+    // stiffness): |z − 1| ≈ |λ| Δt.
+    let dt0 = solver.aero.panel_length / u0;
+    let static_roots: Vec<usize> = (0..nb)
+        .filter(|&b| {
+            let l = history[0][b];
+            l.im == 0.0 && (l.re * dt0).abs() <= condensed::STATIC_ROOT_TOLERANCE
+        })
+        .collect();
+    finish(
+        speeds,
+        &history,
+        flutter,
+        divergence,
+        &static_roots,
+        evals,
+        Solver::Fast,
+    )
 }

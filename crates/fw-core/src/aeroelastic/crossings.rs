@@ -197,17 +197,24 @@ pub(super) fn check_speeds(speeds: &[f64]) -> Result<()> {
 
 /// The lowest instability: unstable below the range if a tracked branch is
 /// unstable at the first speed or the system is divergent there, else the
-/// lowest onset or divergence.
+/// lowest onset or divergence. The branches of an instability below the
+/// range are those with Re λ > 0 at the first speed and, when divergent
+/// there, those of `static_roots` (real roots at z = 1 to the rounding,
+/// [`super::condensed::STATIC_ROOT_TOLERANCE`]).
 fn critical_point(
     speeds: &[f64],
     history: &[Vec<c64>],
     flutter: &[FlutterPoint],
     divergence: Option<&Divergence>,
+    static_roots: &[usize],
 ) -> Option<Critical> {
     let two_pi = 2.0 * std::f64::consts::PI;
     let first = history.first().map(Vec::as_slice).unwrap_or_default();
-    let unstable: Vec<usize> = (0..first.len()).filter(|&b| first[b].re > 0.0).collect();
-    if !unstable.is_empty() || divergence.is_some_and(|d| d.below_range) {
+    let below = divergence.is_some_and(|d| d.below_range);
+    let unstable: Vec<usize> = (0..first.len())
+        .filter(|&b| first[b].re > 0.0 || (below && static_roots.contains(&b)))
+        .collect();
+    if !unstable.is_empty() || below {
         return Some(Critical {
             speed: speeds[0],
             frequency_hz: unstable.first().map_or(0.0, |&b| first[b].im / two_pi),
@@ -235,12 +242,15 @@ fn critical_point(
 }
 
 /// Assemble a sweep result: branches from the per-speed history of the
-/// branch roots, flutter points sorted by speed, the critical point.
+/// branch roots, flutter points sorted by speed, the critical point
+/// (`static_roots`: the branches at z = 1 at the first speed, see
+/// [`critical_point`]).
 pub(super) fn finish(
     speeds: &[f64],
     history: &[Vec<c64>],
     mut flutter: Vec<FlutterPoint>,
     divergence: Option<Divergence>,
+    static_roots: &[usize],
     evaluations: usize,
     solver: Solver,
 ) -> Result<SweepResult> {
@@ -258,7 +268,7 @@ pub(super) fn finish(
         })
         .collect();
     flutter.sort_by(|a, b| a.speed.total_cmp(&b.speed));
-    let critical = critical_point(speeds, history, &flutter, divergence.as_ref());
+    let critical = critical_point(speeds, history, &flutter, divergence.as_ref(), static_roots);
     if branches.iter().any(|b| {
         b.damping
             .iter()
@@ -308,26 +318,26 @@ mod tests {
         let mut unstable = stable.clone();
         unstable[0][1] = c64::new(0.5, 30.0);
         let later = [onset(5.5)];
-        let c = critical_point(&speeds, &unstable, &later, None).unwrap();
+        let c = critical_point(&speeds, &unstable, &later, None, &[]).unwrap();
         assert_eq!(c.kind, InstabilityKind::UnstableBelowRange);
         assert_eq!((c.speed, c.branches.clone()), (5.0, vec![1]));
-        let c = critical_point(&speeds, &stable, &later, None).unwrap();
+        let c = critical_point(&speeds, &stable, &later, None, &[]).unwrap();
         assert_eq!((c.kind, c.speed), (InstabilityKind::Flutter, 5.5));
         let d = Divergence {
             speed: 5.2,
             error_estimate: 0.0,
             below_range: false,
         };
-        let c = critical_point(&speeds, &stable, &later, Some(&d)).unwrap();
+        let c = critical_point(&speeds, &stable, &later, Some(&d), &[]).unwrap();
         assert_eq!((c.kind, c.speed), (InstabilityKind::Divergence, 5.2));
         let d0 = Divergence {
             speed: 5.0,
             below_range: true,
             ..d
         };
-        let c = critical_point(&speeds, &stable, &[], Some(&d0)).unwrap();
+        let c = critical_point(&speeds, &stable, &[], Some(&d0), &[]).unwrap();
         assert_eq!(c.kind, InstabilityKind::UnstableBelowRange);
         assert!(c.branches.is_empty());
-        assert!(critical_point(&speeds, &stable, &[], None).is_none());
+        assert!(critical_point(&speeds, &stable, &[], None, &[]).is_none());
     }
 }

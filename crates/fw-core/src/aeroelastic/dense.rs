@@ -201,7 +201,15 @@ pub fn sweep_roots(
         evals += 1;
         Ok(divergent(&src.roots(u)?))
     })?;
-    finish(speeds, &history, flutter, divergence, evals, Solver::Full)
+    finish(
+        speeds,
+        &history,
+        flutter,
+        divergence,
+        &[],
+        evals,
+        Solver::Full,
+    )
 }
 
 /// The full-order sweep: every speed of `speeds` [m/s], branches from the

@@ -768,7 +768,15 @@ pub fn sweep_pk(
         }
     }
     let divergence = divergence_point(speeds, first, &track, &mut |u| divergent(u))?;
-    let mut r = finish(speeds, &history, flutter, divergence, evals, Solver::Fast)?;
+    let mut r = finish(
+        speeds,
+        &history,
+        flutter,
+        divergence,
+        &[],
+        evals,
+        Solver::Fast,
+    )?;
     for (b, br) in r.branches.iter_mut().enumerate() {
         br.g = Some(
             states
