@@ -70,4 +70,4 @@ MPLBACKEND=Agg .venv/bin/python -m pytest tests/python -q -m "validation or not 
 # The scipy comparison and the paper-studies timing (benches/*.py) are
 # benchmarks, run by hand; here only checked to compile.
 .venv/bin/python -m py_compile benches/compare_scipy.py benches/paper_studies.py \
-  benches/studies_throughput.py
+  benches/studies_throughput.py benches/compare_results.py

@@ -55,5 +55,10 @@ def test_samples_of_the_results_files_are_what_the_solver_computes():
         runs = [pool.submit(st.run_sample, *s._args(i)) for s, _, i in picks]
         for (s, df, i), run in zip(picks, runs):
             got = run.result()
-            for c in ("critical_speed", "critical_frequency_hz", "kind"):
-                assert got[c] == df.loc[i, c], (c, i)
+            # Reproducible to the solver's contract (issue 20: critical speeds
+            # unchanged to 1e-10), not to the last bit: the wake sums and
+            # Lanczos products are vectorised with runtime CPU dispatch, so
+            # the rounding differs between CPUs and between builds.
+            assert got["kind"] == df.loc[i, "kind"], i
+            for c in ("critical_speed", "critical_frequency_hz"):
+                assert got[c] == pytest.approx(df.loc[i, c], rel=1e-10, abs=0), (c, i)
