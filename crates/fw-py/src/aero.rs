@@ -5,14 +5,14 @@
 use fw_core::aero::{AeroModel, AeroReport};
 use fw_core::geometry::Vec3;
 use fw_core::pipeline;
-use fw_core::report::{Provenance, WithProvenance};
+use fw_core::report::Provenance;
 use numpy::Complex64;
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
 
 use crate::case::PyCase;
-use crate::convert::{float_vector, to_dict};
+use crate::convert::{float_vector, to_dict_with};
 use crate::errors::IntoPy;
 
 /// Result of `aero(case, …)`: steady rigid-wing lift and the GAF matrices.
@@ -89,13 +89,7 @@ impl PyAeroResult {
 
     /// The same document as `fw aero --json`.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_dict(
-            py,
-            &WithProvenance {
-                provenance: &self.provenance,
-                result: &self.inner,
-            },
-        )
+        to_dict_with(py, &self.provenance, &self.inner)
     }
 }
 

@@ -97,6 +97,16 @@ pub fn to_dict<'py, T: serde::Serialize>(
     json_to_py(py, &v)
 }
 
+/// `value` with its provenance first, as a dict: the document the CLI's
+/// `--json` prints for the same result.
+pub fn to_dict_with<'py, T: serde::Serialize>(
+    py: Python<'py>,
+    provenance: &fw_core::report::Provenance,
+    result: &T,
+) -> PyResult<Bound<'py, PyAny>> {
+    to_dict(py, &fw_core::report::WithProvenance { provenance, result })
+}
+
 /// A 1-D array of floats from any array-like (list, tuple, numpy array of
 /// ints, float32 or float64); a ValueError naming the argument `name`
 /// otherwise.

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use fw_core::case::Case;
 use fw_core::coupling::SystemModes;
 use fw_core::pipeline;
-use fw_core::report::{ModesReport, Provenance, WithProvenance};
+use fw_core::report::{ModesReport, Provenance};
 use fw_core::structure::PlateModes;
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
@@ -14,7 +14,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::case::PyCase;
-use crate::convert::{float_rows, index, to_dict};
+use crate::convert::{float_rows, index, to_dict_with};
 use crate::errors::IntoPy;
 
 /// Natural modes of one plate component, in its own frame ζηξ (ζ streamwise
@@ -251,13 +251,7 @@ impl PyModesResult {
 
     /// The same document as `fw modes --json`.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_dict(
-            py,
-            &WithProvenance {
-                provenance: &self.provenance,
-                result: &self.report,
-            },
-        )
+        to_dict_with(py, &self.provenance, &self.report)
     }
 
     fn __repr__(&self) -> String {

@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::case::PyCase;
-use crate::convert::{float_vector, to_dict};
+use crate::convert::{float_vector, to_dict, to_dict_with};
 use crate::errors::IntoPy;
 
 /// Result of `sweep(case, speeds)`: per tracked branch the damping Re λ
@@ -107,13 +107,7 @@ impl PySweepResult {
 
     /// The same document as `fw sweep --json`.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_dict(
-            py,
-            &WithProvenance {
-                provenance: &self.provenance,
-                result: &self.inner,
-            },
-        )
+        to_dict_with(py, &self.provenance, &self.inner)
     }
 
     fn __repr__(&self) -> String {

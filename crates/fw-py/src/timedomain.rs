@@ -3,14 +3,14 @@
 
 use fw_core::aeroelastic::Scheme;
 use fw_core::pipeline::timedomain as td;
-use fw_core::report::{LcoReport, Provenance, SimulationReport, WithProvenance};
+use fw_core::report::{LcoReport, Provenance, SimulationReport};
 use fw_core::timedomain::{DisturbanceSpec, LcoParams, SensorSpec, check_duration};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 
 use crate::case::PyCase;
-use crate::convert::{float_vector, index, to_dict};
+use crate::convert::{float_vector, index, to_dict, to_dict_with};
 use crate::errors::IntoPy;
 
 /// The core names the CLI's flags (`--duration`); Python names its
@@ -156,13 +156,7 @@ impl PySimulationResult {
 
     /// The same document as `fw simulate --json`.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_dict(
-            py,
-            &WithProvenance {
-                provenance: &self.provenance,
-                result: &self.inner,
-            },
-        )
+        to_dict_with(py, &self.provenance, &self.inner)
     }
 
     fn __repr__(&self) -> String {
@@ -310,13 +304,7 @@ impl PyLcoResult {
 
     /// The same document as `fw lco --json`.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_dict(
-            py,
-            &WithProvenance {
-                provenance: &self.provenance,
-                result: &self.inner,
-            },
-        )
+        to_dict_with(py, &self.provenance, &self.inner)
     }
 
     fn __repr__(&self) -> String {
