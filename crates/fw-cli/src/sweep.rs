@@ -182,7 +182,12 @@ fn table(r: &SweepResult) -> String {
     match &r.critical {
         Some(c) if c.kind == InstabilityKind::UnstableBelowRange => {
             let which: Vec<String> = c.branches.iter().map(|b| (b + 1).to_string()).collect();
-            let what = if which.is_empty() {
+            let what = if c.untracked > 0 {
+                format!(
+                    "{} root(s) that no branch follows outside the unit circle, f = {:.2} Hz,",
+                    c.untracked, c.frequency_hz
+                )
+            } else if which.is_empty() {
                 "divergent".to_string()
             } else {
                 format!("branch {} unstable", which.join(", "))
@@ -197,8 +202,18 @@ fn table(r: &SweepResult) -> String {
         Some(c) => {
             let _ = writeln!(
                 out,
-                "critical: {} at U = {:.2} m/s, f = {:.2} Hz",
-                c.kind, c.speed, c.frequency_hz
+                "critical: {} at U = {:.2} m/s, f = {:.2} Hz{}",
+                c.kind,
+                c.speed,
+                c.frequency_hz,
+                if c.untracked > 0 {
+                    format!(
+                        " (a root that no branch follows: {} outside the unit circle above it)",
+                        c.untracked
+                    )
+                } else {
+                    String::new()
+                }
             );
         }
         None => out.push_str("critical: stable over the speed range\n"),

@@ -434,7 +434,99 @@ impl<'a> Condensed<'a> {
         }
         Ok(static_root_at_one(&T, &Td))
     }
+
+    /// The number of roots of the coupled map (Eq. 20, lattice and
+    /// structure together, tracked or not) outside the unit circle, by the
+    /// argument principle on the exterior of |z| = 1; `None` where the count
+    /// cannot be settled (a root on the circle to rounding, or the phase
+    /// not resolved within [`WINDING_MAX_EVALUATIONS`]).
+    ///
+    /// `det T(z)` is analytic for |z| ≥ 1 (the lattice's poles, the
+    /// eigenvalues of M_a, lie inside: it is stable) and grows as `z^n`
+    /// (n = 2R rows; G is strictly proper). With the smoothing factors
+    /// `g(z) = det T(z) / (z^{n−m} Π_k (z − z_k))` over m points z_k inside
+    /// the circle (`near`, branch roots λ [1/s] mapped by z = e^{λΔt}, with
+    /// their conjugates; those not strictly inside are left out) and n − m
+    /// at z = 0, g is analytic outside the circle, tends to 1 at infinity
+    /// and has the same zeros there, so the exterior argument principle
+    /// gives `N_out = −W`, W the winding number of g along the circle
+    /// counterclockwise. The points z_k need not be roots: any point inside
+    /// leaves the count unchanged, and the branch roots take the rapid
+    /// phase turns of the lightly damped modes near the circle out of g. T(z̄) is the conjugate of T(z) (real coefficients), so W is
+    /// the phase change along the upper half circle θ ∈ [0, π] divided by π,
+    /// followed in steps of at most [`WINDING_MAX_STEP`] that change g by at
+    /// most [`WINDING_MAX_CHANGE`] relative (a phase increment below 0.26
+    /// rad, so none of ±2π is lost).
+    pub fn roots_outside_unit_circle(&self, near: &[c64]) -> Result<Option<usize>> {
+        let n = self.Xc.nrows();
+        let dt = self.coupling.dt;
+        let mut points: Vec<c64> = Vec::new();
+        for l in near {
+            let z = (l * dt).exp();
+            if z.norm() < 1.0 - 1e-9 {
+                points.push(z);
+                if l.im != 0.0 {
+                    points.push(z.conj());
+                }
+            }
+        }
+        // z^{m − n} on the circle: the remaining n − m factors at z = 0.
+        let power = points.len() as f64 - n as f64;
+        let g = |theta: f64| -> c64 {
+            let z = c64::new(theta.cos(), theta.sin());
+            let (T, _) = self.t_and_derivative(z);
+            let turn = c64::new((power * theta).cos(), (power * theta).sin());
+            points
+                .iter()
+                .fold(T.determinant() * turn, |d, p| d / (z - p))
+        };
+        let pi = std::f64::consts::PI;
+        let mut theta = 0.0;
+        let mut g0 = g(theta);
+        let mut step = WINDING_MAX_STEP;
+        let mut phase = 0.0;
+        let mut evaluations = 1;
+        while theta < pi {
+            if !(g0.is_finite() && g0.norm() > 0.0) || evaluations >= WINDING_MAX_EVALUATIONS {
+                return Ok(None);
+            }
+            let t1 = (theta + step).min(pi);
+            let g1 = g(t1);
+            evaluations += 1;
+            let ratio = g1 / g0;
+            if !ratio.is_finite() {
+                return Ok(None);
+            }
+            if (ratio - c64::new(1.0, 0.0)).norm() > WINDING_MAX_CHANGE {
+                step *= 0.5;
+                if step < 1e-13 {
+                    return Ok(None);
+                }
+                continue;
+            }
+            phase += ratio.im.atan2(ratio.re);
+            theta = t1;
+            g0 = g1;
+            step = (step * 2.0).min(WINDING_MAX_STEP);
+        }
+        let winding = phase / pi;
+        let w = winding.round();
+        if (winding - w).abs() > 0.1 {
+            return Ok(None);
+        }
+        Ok((w <= 0.0).then_some(-w as usize))
+    }
 }
+
+/// Largest angular step [rad] of [`Condensed::roots_outside_unit_circle`]
+/// along the half circle (at least 64 evaluations of T).
+pub const WINDING_MAX_STEP: f64 = std::f64::consts::PI / 64.0;
+/// Largest relative change `|g₁/g₀ − 1|` of the smoothed determinant over
+/// one accepted step of [`Condensed::roots_outside_unit_circle`].
+pub const WINDING_MAX_CHANGE: f64 = 0.25;
+/// Evaluations of T allowed for one count by
+/// [`Condensed::roots_outside_unit_circle`].
+pub const WINDING_MAX_EVALUATIONS: usize = 4000;
 
 /// Relative distance `|z − 1|` within which a real root counts as at
 /// z = 1 (λ = 0), on the divergence boundary: a thousand times the

@@ -26,7 +26,12 @@
 //! z = 1 of the whole coupled system, tracked or not (a real root has
 //! crossed z = 1; an unstable pair turning real adds two), or a root at
 //! z = 1 to rounding ([`Condensed::divergent`]); a branch at z = 1 at the
-//! first speed is then one of the critical point's branches. Every flutter
+//! first speed is then one of the critical point's branches. Roots that no
+//! branch follows are counted by the argument principle
+//! ([`Condensed::roots_outside_unit_circle`]) at the first speed and at the
+//! last speed up to which every branch is stable; an untracked instability
+//! found there is bisected and is the critical point where it is lower
+//! (`crossings::untracked_instability`). Every flutter
 //! point carries the estimate `|Re λ / (∂ Re λ/∂U)|` of its distance from
 //! the crossing; where that
 //! exceeds [`TrackParams::speed_tolerance`] the point is corrected along
@@ -41,7 +46,10 @@ use crate::report::SweepResult;
 
 use super::Solver;
 use super::condensed::{self, BranchRoot, Condensed, mac};
-use super::crossings::{check_speeds, divergence_point, finish, flutter_points};
+use super::crossings::{
+    check_speeds, divergence_point, finish, flutter_points, least_unstable_frequency,
+    lowest_critical, outside_count, untracked_instability,
+};
 use super::dense::{FullOrder, RootSource, roots_of};
 use super::discretize::Scheme;
 use super::structure::{StructuralBlocks, Structure};
@@ -385,6 +393,21 @@ fn root_near(
         })
 }
 
+/// The number of roots of the whole coupled map outside the unit circle at
+/// `speed` [m/s]: the argument principle on det T
+/// ([`Condensed::roots_outside_unit_circle`], the branch roots `lam` as
+/// its smoothing points), or the dense full-order solve where that count
+/// cannot be settled.
+fn outside_unit_circle(solver: &FastOrder<'_>, speed: f64, lam: &[c64]) -> Result<usize> {
+    match solver
+        .condensed(speed, 1.0)?
+        .roots_outside_unit_circle(lam)?
+    {
+        Some(c) => Ok(c),
+        None => Ok(outside_count(&solver.full()?.roots(speed)?)),
+    }
+}
+
 /// All roots of `src` at `speed` (density scaled by `air`) assigned
 /// nearest-first to `pred`: the dense sweep's rule itself.
 pub(super) fn assign_dense(
@@ -579,6 +602,14 @@ pub fn sweep_continued(
         }
         progress(1);
     }
+    let untracked = untracked_instability(
+        speeds,
+        &history,
+        first_divergent,
+        params.speed_tolerance,
+        &mut |u, k| outside_unit_circle(solver, u, &history[k]),
+        &mut |u| Ok(least_unstable_frequency(&solver.full()?.roots(u)?)),
+    )?;
     let mut flutter = flutter_points(speeds, &history, params, &mut |_, u, g| {
         root_near(solver, u, g, &mut evals).map(|r| r.lambda)
     })?;
@@ -633,7 +664,7 @@ pub fn sweep_continued(
             l.im == 0.0 && (l.re * dt0).abs() <= condensed::STATIC_ROOT_TOLERANCE
         })
         .collect();
-    finish(
+    let mut r = finish(
         speeds,
         &history,
         flutter,
@@ -641,5 +672,7 @@ pub fn sweep_continued(
         &static_roots,
         evals,
         Solver::Fast,
-    )
+    )?;
+    r.critical = lowest_critical(r.critical, untracked);
+    Ok(r)
 }

@@ -220,6 +220,7 @@ fn critical_point(
             frequency_hz: unstable.first().map_or(0.0, |&b| first[b].im / two_pi),
             kind: InstabilityKind::UnstableBelowRange,
             branches: unstable,
+            untracked: 0,
         });
     }
     let onset = flutter.iter().find(|f| f.kind == CrossingKind::Onset);
@@ -228,17 +229,129 @@ fn critical_point(
         frequency_hz: f.frequency_hz,
         kind: InstabilityKind::Flutter,
         branches: Vec::new(),
+        untracked: 0,
     });
     let divergence_critical = divergence.map(|d| Critical {
         speed: d.speed,
         frequency_hz: 0.0,
         kind: InstabilityKind::Divergence,
         branches: Vec::new(),
+        untracked: 0,
     });
     match (flutter_critical, divergence_critical) {
         (Some(f), Some(d)) => Some(if d.speed < f.speed { d } else { f }),
         (f, d) => f.or(d),
     }
+}
+
+/// The lowest instability of roots that no branch follows, where it lies
+/// below every tracked one: the guard that keeps an untracked root from
+/// making a later crossing look critical.
+///
+/// Let k* be the last grid speed up to which every tracked branch is
+/// stable (Re λ < 0) and the system not divergent. `outside(u, k)` counts
+/// the roots of the whole coupled map outside the unit circle at speed `u`
+/// (k: the grid index whose branch roots may smooth the count). Nonzero at
+/// the first speed: unstable below the range, with no branch. Nonzero at
+/// k*: the onset is bracketed on the grid by bisection on the count, then
+/// to `tolerance` [m/s] in speed, and reported at the bracket's stable end
+/// (never above the crossing), with the frequency `frequency(u)` of the
+/// least unstable root there. The count is taken as monotone between the
+/// first speed and k*: an untracked root unstable only between two counted
+/// speeds is not seen (docs/sweep.md).
+pub(super) fn untracked_instability(
+    speeds: &[f64],
+    history: &[Vec<c64>],
+    first_divergent: Option<usize>,
+    tolerance: f64,
+    outside: &mut dyn FnMut(f64, usize) -> Result<usize>,
+    frequency: &mut dyn FnMut(f64) -> Result<f64>,
+) -> Result<Option<Critical>> {
+    let stable_at =
+        |k: usize| history[k].iter().all(|l| l.re < 0.0) && first_divergent.is_none_or(|d| d > k);
+    if !stable_at(0) {
+        return Ok(None);
+    }
+    let last = (0..speeds.len())
+        .take_while(|&k| stable_at(k))
+        .last()
+        .unwrap_or(0);
+    let first_count = outside(speeds[0], 0)?;
+    if first_count > 0 {
+        return Ok(Some(Critical {
+            speed: speeds[0],
+            frequency_hz: frequency(speeds[0])?,
+            kind: InstabilityKind::UnstableBelowRange,
+            branches: Vec::new(),
+            untracked: first_count,
+        }));
+    }
+    if last == 0 || outside(speeds[last], last)? == 0 {
+        return Ok(None);
+    }
+    let (mut lo, mut hi) = (0, last);
+    while hi - lo > 1 {
+        let mid = (lo + hi) / 2;
+        if outside(speeds[mid], mid)? > 0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let (mut a, mut b) = (speeds[lo], speeds[hi]);
+    let mut count = outside(b, hi)?;
+    while b - a > tolerance {
+        let m = 0.5 * (a + b);
+        let c = outside(m, lo)?;
+        if c > 0 {
+            (b, count) = (m, c);
+        } else {
+            a = m;
+        }
+    }
+    Ok(Some(Critical {
+        speed: a,
+        frequency_hz: frequency(b)?,
+        kind: InstabilityKind::Flutter,
+        branches: Vec::new(),
+        untracked: count,
+    }))
+}
+
+/// The critical point of a sweep with the guard's: the untracked one where
+/// it is lower (or below the range).
+pub(super) fn lowest_critical(
+    tracked: Option<Critical>,
+    untracked: Option<Critical>,
+) -> Option<Critical> {
+    match (tracked, untracked) {
+        (Some(t), Some(u)) if t.speed <= u.speed => Some(t),
+        (t, None) => t,
+        (_, u) => u,
+    }
+}
+
+/// The number of roots of `roots` (all roots at one speed, Im ≥ 0) outside
+/// the unit circle (Re λ > 0), a complex one with its conjugate.
+pub(super) fn outside_count(roots: &Roots) -> usize {
+    roots
+        .lambda
+        .iter()
+        .zip(&roots.real)
+        .filter(|(l, _)| l.re > 0.0)
+        .map(|(_, &real)| if real { 1 } else { 2 })
+        .sum()
+}
+
+/// The frequency [Hz] of the least unstable root (smallest Re λ > 0) of
+/// `roots` (all roots at one speed, Im ≥ 0); 0 if none is unstable.
+pub(super) fn least_unstable_frequency(roots: &Roots) -> f64 {
+    roots
+        .lambda
+        .iter()
+        .filter(|l| l.re > 0.0)
+        .min_by(|a, b| a.re.total_cmp(&b.re))
+        .map_or(0.0, |l| l.im / (2.0 * std::f64::consts::PI))
 }
 
 /// Assemble a sweep result: branches from the per-speed history of the
@@ -339,5 +452,71 @@ mod tests {
         assert_eq!(c.kind, InstabilityKind::UnstableBelowRange);
         assert!(c.branches.is_empty());
         assert!(critical_point(&speeds, &stable, &[], None, &[]).is_none());
+    }
+
+    /// The guard for untracked roots, on a synthetic count: an untracked
+    /// pair unstable from 6.3 m/s is bisected to the tolerance and reported
+    /// at the stable end of its bracket, below a later tracked onset; one
+    /// unstable at the first speed makes the sweep unstable below the
+    /// range; with a tracked branch already unstable first, or no count
+    /// up to the last stable grid speed, the guard stays silent.
+    #[test]
+    fn untracked_instability_is_bisected_below_the_tracked_one() {
+        let speeds: Vec<f64> = (0..11).map(|k| 5.0 + k as f64).collect();
+        let stable = vec![vec![c64::new(-1.0, 10.0)]; speeds.len()];
+        let calls = std::cell::Cell::new(0);
+        let onset = 6.3;
+        let mut outside = |u: f64, _: usize| {
+            calls.set(calls.get() + 1);
+            Ok(if u > onset { 2 } else { 0 })
+        };
+        let c = untracked_instability(&speeds, &stable, None, 0.01, &mut outside, &mut |_| Ok(4.0))
+            .unwrap()
+            .unwrap();
+        assert_eq!(c.kind, InstabilityKind::Flutter);
+        assert!(c.speed <= onset && onset - c.speed <= 0.01, "{c:?}");
+        assert_eq!((c.frequency_hz, c.untracked), (4.0, 2));
+        assert!(calls.get() < 15, "{} counts", calls.get());
+        let tracked = Critical {
+            speed: 9.0,
+            frequency_hz: 3.0,
+            kind: InstabilityKind::Flutter,
+            branches: Vec::new(),
+            untracked: 0,
+        };
+        let low = lowest_critical(Some(tracked.clone()), Some(c.clone())).unwrap();
+        assert_eq!(low, c);
+        let first =
+            untracked_instability(&speeds, &stable, None, 0.01, &mut |_, _| Ok(1), &mut |_| {
+                Ok(0.0)
+            })
+            .unwrap()
+            .unwrap();
+        assert_eq!(
+            (first.kind, first.speed, first.untracked),
+            (InstabilityKind::UnstableBelowRange, 5.0, 1)
+        );
+        // A tracked branch unstable from 6 m/s: the count at 5 m/s (the last
+        // stable grid speed) is zero, so the guard is silent.
+        let mut later = stable.clone();
+        for h in &mut later[1..] {
+            h[0].re = 0.5;
+        }
+        let none =
+            untracked_instability(&speeds, &later, None, 0.01, &mut outside, &mut |_| Ok(4.0))
+                .unwrap();
+        assert!(none.is_none());
+        assert_eq!(lowest_critical(Some(tracked.clone()), None), Some(tracked));
+        // Divergent at the first speed: silent too.
+        let none = untracked_instability(
+            &speeds,
+            &stable,
+            Some(0),
+            0.01,
+            &mut |_, _| Ok(1),
+            &mut |_| Ok(0.0),
+        )
+        .unwrap();
+        assert!(none.is_none());
     }
 }

@@ -12,7 +12,10 @@ use crate::aero::LatticeMap;
 use crate::error::{Error, Result};
 use crate::report::SweepResult;
 
-use super::crossings::{check_speeds, divergence_point, divergent, finish, flutter_points};
+use super::crossings::{
+    check_speeds, divergence_point, divergent, finish, flutter_points, least_unstable_frequency,
+    lowest_critical, outside_count, untracked_instability,
+};
 use super::discretize::Scheme;
 use super::state_space::transition;
 use super::structure::{Structure, structural_roots};
@@ -201,7 +204,24 @@ pub fn sweep_roots(
         evals += 1;
         Ok(divergent(&src.roots(u)?))
     })?;
-    finish(
+    // Roots no branch follows: all roots at every grid speed are at hand,
+    // a speed between them is solved (`crossings::untracked_instability`).
+    let untracked = untracked_instability(
+        speeds,
+        &history,
+        first,
+        params.speed_tolerance,
+        &mut |u, k| {
+            if u == speeds[k] {
+                Ok(outside_count(&roots[k]))
+            } else {
+                evals += 1;
+                Ok(outside_count(&src.roots(u)?))
+            }
+        },
+        &mut |u| Ok(least_unstable_frequency(&src.roots(u)?)),
+    )?;
+    let mut r = finish(
         speeds,
         &history,
         flutter,
@@ -209,7 +229,9 @@ pub fn sweep_roots(
         &[],
         evals,
         Solver::Full,
-    )
+    )?;
+    r.critical = lowest_critical(r.critical, untracked);
+    Ok(r)
 }
 
 /// The full-order sweep: every speed of `speeds` [m/s], branches from the

@@ -214,3 +214,41 @@ fn condensed_roots_match_dense_map() {
     }
     assert!(seen[0] && seen[1], "{seen:?}");
 }
+
+/// The argument-principle count of roots outside the unit circle equals
+/// the dense full-order map's count, over densities from none to far
+/// beyond flutter (both zero and nonzero counts must occur), with and
+/// without smoothing points, and whatever points inside are given.
+#[test]
+fn winding_count_matches_dense_map() {
+    let map = LatticeMap::new(&delay_line_operator()).unwrap();
+    let aero = LatticeTransfer::from_operator(&delay_line_operator()).unwrap();
+    let st = structure();
+    let speed = 20.0;
+    let dt = map.dt(speed);
+    let mut counts = Vec::new();
+    for rho in [0.5, 1.2, 40.0, 400.0, 4e3, 4e4, 4e5] {
+        let S = transition(&map, &st, speed, rho, Scheme::Exact).unwrap();
+        let z = eigenvalues(&S, "S").unwrap();
+        let outside = z.iter().filter(|v| v.norm() > 1.0).count();
+        let t = Condensed::new(
+            &aero,
+            coupling(&aero, &st, speed, rho, Scheme::Exact).unwrap(),
+        );
+        let stable: Vec<c64> = continuous_roots(speed, &z, dt)
+            .lambda
+            .into_iter()
+            .filter(|l| l.im >= 0.0 && l.re < 0.0)
+            .take(4)
+            .collect();
+        for near in [&[][..], &stable[..], &[c64::new(-3.0, 40.0)][..]] {
+            let n = t.roots_outside_unit_circle(near).unwrap();
+            assert_eq!(n, Some(outside), "ρ = {rho}, near {near:?}");
+        }
+        counts.push(outside);
+    }
+    assert!(
+        counts.contains(&0) && counts.iter().any(|&c| c > 0),
+        "{counts:?}"
+    );
+}

@@ -118,6 +118,16 @@ pub struct Critical {
     /// (`UnstableBelowRange` only).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub branches: Vec<usize>,
+    /// When the critical point belongs to roots that no branch follows:
+    /// how many roots of the coupled map lie outside the unit circle there
+    /// (the fast path's argument-principle count, the dense path's roots);
+    /// 0, and omitted, otherwise.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub untracked: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// Result of a sweep (the JSON of `fw sweep`, docs/json.md).
