@@ -48,7 +48,7 @@ use super::Solver;
 use super::condensed::{self, BranchRoot, Condensed, mac};
 use super::crossings::{
     check_speeds, divergence_point, finish, flutter_points, least_unstable_frequency,
-    lowest_critical, outside_count, untracked_instability,
+    lowest_critical, outside_count, static_branches, untracked_instability,
 };
 use super::dense::{FullOrder, RootSource, roots_of};
 use super::discretize::Scheme;
@@ -171,7 +171,7 @@ impl FastOrder<'_> {
         if local {
             let t = self.condensed(speed, air)?;
             let disc = |c: c64, r: f64| t.contour_roots(c, r);
-            match assign_local(speed, pred, within, &disc) {
+            match assign_local(speed, self.aero.panel_length / speed, pred, within, &disc) {
                 Ok(Some(done)) => return Ok(done),
                 Ok(None) | Err(Error::Numerical { .. }) => {}
                 Err(other) => return Err(other),
@@ -428,9 +428,11 @@ pub(super) fn assign_dense(
 /// doubles while its branch finds no free root in it; the greedy choice on
 /// the pairs inside the discs is then the one on all roots, since every
 /// branch's pick is nearer than anything outside its disc. `None` if the
-/// discs cannot be settled (the caller solves densely).
+/// discs cannot be settled (the caller solves densely). `dt` [s] is the
+/// lattice step at `speed` (carried by the roots).
 pub(super) fn assign_local(
     speed: f64,
+    dt: f64,
     pred: &[c64],
     within: &[f64],
     disc: &dyn Fn(c64, f64) -> Result<Option<Vec<c64>>>,
@@ -495,6 +497,7 @@ pub(super) fn assign_local(
             return Ok(Some((
                 Roots {
                     speed,
+                    dt,
                     lambda: found,
                     real,
                 },
@@ -656,14 +659,8 @@ pub fn sweep_continued(
         f.error_estimate = est;
     }
     // The branches at z = 1 at the first speed (a static mode without
-    // stiffness): |z − 1| ≈ |λ| Δt.
-    let dt0 = solver.aero.panel_length / u0;
-    let static_roots: Vec<usize> = (0..nb)
-        .filter(|&b| {
-            let l = history[0][b];
-            l.im == 0.0 && (l.re * dt0).abs() <= condensed::STATIC_ROOT_TOLERANCE
-        })
-        .collect();
+    // stiffness).
+    let static_roots = static_branches(&history[0], solver.aero.panel_length / u0);
     let mut r = finish(
         speeds,
         &history,

@@ -24,6 +24,7 @@ use crate::report::{
 };
 
 use super::Solver;
+use super::condensed::STATIC_ROOT_TOLERANCE;
 use super::tracking::{Roots, TrackParams};
 
 /// Refine a damping zero crossing of one branch in [ua, ub] (Illinois);
@@ -83,15 +84,31 @@ pub(super) fn refine_flutter(
 /// `det T(1) < 0`. A complex pair meeting on the real axis beyond z = 1 (an
 /// unstable flutter branch turning real) adds two real roots and is not a
 /// divergence; a pair counts the same whether its near-real members are
-/// classified real or complex.
+/// classified real or complex. A real root at z = 1 itself, |λ| Δt within
+/// [`STATIC_ROOT_TOLERANCE`] (a static mode without stiffness, whose
+/// computed λ has either sign), is on the divergence boundary and counts
+/// as divergent, the fast path's rule ([`super::condensed`]).
 pub(super) fn divergent(r: &Roots) -> bool {
-    let beyond = r
+    let real = r
         .lambda
         .iter()
         .zip(&r.real)
-        .filter(|(l, re)| **re && l.im == 0.0 && l.re > 0.0)
-        .count();
-    beyond % 2 == 1
+        .filter(|(l, re)| **re && l.im == 0.0)
+        .map(|(l, _)| l);
+    let beyond = real.clone().filter(|l| l.re > 0.0).count();
+    let at_one = real
+        .clone()
+        .any(|l| (l.re * r.dt).abs() <= STATIC_ROOT_TOLERANCE);
+    beyond % 2 == 1 || at_one
+}
+
+/// The branches (0-based) at z = 1 at the first speed, to
+/// [`STATIC_ROOT_TOLERANCE`]: `first` the branch roots there [1/s], `dt`
+/// the lattice step [s] (|z − 1| ≈ |λ| Δt).
+pub(super) fn static_branches(first: &[c64], dt: f64) -> Vec<usize> {
+    (0..first.len())
+        .filter(|&b| first[b].im == 0.0 && (first[b].re * dt).abs() <= STATIC_ROOT_TOLERANCE)
+        .collect()
 }
 
 /// Every sign change of a branch's damping between two grid speeds, refined
@@ -518,5 +535,31 @@ mod tests {
         )
         .unwrap();
         assert!(none.is_none());
+    }
+
+    /// The dense path's divergence test: an odd number of real roots with
+    /// λ > 0, or a real root at z = 1 to the static-root tolerance of
+    /// either sign (the fast path's rule); a complex root near λ = 0 or a
+    /// real one farther from it does not count.
+    #[test]
+    fn divergent_counts_a_root_at_z_one() {
+        let dt = 2e-3;
+        let at = |l: &[c64]| Roots {
+            speed: 5.0,
+            dt,
+            lambda: l.to_vec(),
+            real: l.iter().map(|l| l.im == 0.0).collect(),
+        };
+        let stable = c64::new(-3.0, 60.0);
+        assert!(!divergent(&at(&[stable, c64::new(-1e-6, 0.0)])));
+        assert!(divergent(&at(&[stable, c64::new(1e-6, 0.0)])));
+        assert!(divergent(&at(&[stable, c64::new(-1e-9, 0.0)])));
+        assert!(!divergent(&at(&[
+            stable,
+            c64::new(1e-6, 0.0),
+            c64::new(2e-6, 0.0)
+        ])));
+        assert!(!divergent(&at(&[c64::new(-1e-9, 1e-3)])));
+        assert_eq!(static_branches(&[stable, c64::new(1e-9, 0.0)], dt), vec![1]);
     }
 }

@@ -14,7 +14,7 @@ use crate::report::SweepResult;
 
 use super::crossings::{
     check_speeds, divergence_point, divergent, finish, flutter_points, least_unstable_frequency,
-    lowest_critical, outside_count, untracked_instability,
+    lowest_critical, outside_count, static_branches, untracked_instability,
 };
 use super::discretize::Scheme;
 use super::state_space::transition;
@@ -221,12 +221,13 @@ pub fn sweep_roots(
         },
         &mut |u| Ok(least_unstable_frequency(&src.roots(u)?)),
     )?;
+    let static_roots = static_branches(&history[0], roots[0].dt);
     let mut r = finish(
         speeds,
         &history,
         flutter,
         divergence,
-        &[],
+        &static_roots,
         evals,
         Solver::Full,
     )?;

@@ -53,6 +53,8 @@ impl Default for TrackParams {
 pub struct Roots {
     /// Airspeed [m/s].
     pub speed: f64,
+    /// Lattice step Δt = Δx/U [s] of the map the roots come from.
+    pub dt: f64,
     /// λ = ln(z)/Δt [1/s].
     pub lambda: Vec<c64>,
     /// Whether each root is real (z on the real axis).
@@ -80,6 +82,7 @@ pub fn continuous_roots(speed: f64, z: &[c64], dt: f64) -> Roots {
     }
     Roots {
         speed,
+        dt,
         lambda,
         real,
     }
