@@ -21,17 +21,10 @@ import foldwing_rs as fw  # noqa: E402
 from foldwing_rs import plot  # noqa: E402
 from matplotlib.text import Text  # noqa: E402
 
+from cheap_duke import CHEAP_DUKE  # noqa: E402
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-CHEAP = {
-    "lattice.panel_length": 0.02032,
-    "A.wake_panels": 30,
-    "B.wake_panels": 24,
-    "C.wake_panels": 15,
-    "A.mesh": [8, 8],
-    "B.mesh": [8, 8],
-    "C.mesh": [8, 8],
-    "modes.component_modes": 6,
-}
+CHEAP = CHEAP_DUKE
 
 
 def _sweep(branches, speeds):

@@ -16,21 +16,12 @@ import pandas as pd
 import pytest
 
 import foldwing_rs as fw
+from cheap_duke import CHEAP_DUKE
 
 st = pytest.importorskip("foldwing_rs.studies")
 distributed = pytest.importorskip("distributed")
 
-CHEAP = {
-    "lattice.panel_length": 0.02032,
-    "A.wake_panels": 30,
-    "B.wake_panels": 24,
-    "C.wake_panels": 15,
-    "A.mesh": [8, 8],
-    "B.mesh": [8, 8],
-    "C.mesh": [8, 8],
-    "modes.component_modes": 6,
-    "modes.system_modes": 4,
-}
+CHEAP = {**CHEAP_DUKE, "modes.system_modes": 4}
 SPEEDS = [8.0, 10.0, 12.0, 14.0, 16.0]
 PARAMS = [
     st.Uniform("B.span", 0.16, 0.20),
