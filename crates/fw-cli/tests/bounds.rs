@@ -72,6 +72,12 @@ fn silent_nonsense_is_refused() {
         ),
         (&["sweep", "--set", "flow.density=1e5"], "flow.density"),
         (&["sweep", "--speeds", "0.001:1:0.1"], "flow.speeds"),
+        // The clamped first component has no hinge: named as such, not as
+        // a missing key of the table the override would create.
+        (
+            &["sweep", "--set", "A.hinge.stiffness=1"],
+            "components[0].hinge",
+        ),
     ] {
         assert_bad_input(args, key);
     }

@@ -405,6 +405,17 @@ impl Case {
     }
 
     fn from_table(table: toml::Table) -> Result<Case> {
+        // Before the typed parse, which would name a missing key of a hinge
+        // table that must not exist at all (`--set A.hinge.stiffness=…`).
+        let first_hinge = table
+            .get("components")
+            .and_then(|c| c.as_array())
+            .and_then(|a| a.first())
+            .and_then(|c| c.as_table())
+            .is_some_and(|c| c.contains_key("hinge"));
+        if first_hinge {
+            return Err(first_component_hinge("components[0]"));
+        }
         let value = toml::Value::Table(table);
         let case: Case = serde_path_to_error::deserialize(value).map_err(|e| {
             let path = e.path().to_string();
@@ -592,10 +603,7 @@ impl Case {
         }
         if i == 0 {
             if c.hinge.is_some() {
-                return Err(Error::input(
-                    format!("{p}.hinge"),
-                    "the first component has no hinge (its inboard edge is the root)",
-                ));
+                return Err(first_component_hinge(&p));
             }
             if c.fold_angle_deg != 0.0 {
                 return Err(Error::input(
@@ -1067,6 +1075,14 @@ fn set_in_table(
             format!("{key:?} is a value, not a table: cannot set a key inside it"),
         )),
     }
+}
+
+/// The error for a hinge on the first component (`p` its key path).
+fn first_component_hinge(p: &str) -> Error {
+    Error::input(
+        format!("{p}.hinge"),
+        "the first component has no hinge (its inboard edge is the root)",
+    )
 }
 
 fn is_section(key: &str) -> bool {
