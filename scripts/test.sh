@@ -20,7 +20,9 @@
 # - maturin's build of fw-py reuses the release artifacts of the tests:
 #   scripts/features.py checks that both builds resolve the crates they share
 #   with the same features;
-# - the Python packages download while Rust compiles.
+# - the Python packages download while Rust compiles;
+# - the Rust test executables run two at a time (scripts/run_tests.py), and
+#   the Python module builds and its tests run beside them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -53,21 +55,42 @@ cargo fmt --all -- --check
 echo "== Rust build with lints (clippy -D warnings), then tests, both tiers (release: the numerical validation is heavy)"
 export RUSTC_WORKSPACE_WRAPPER=clippy-driver
 export CLIPPY_ARGS="-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__"
-cargo test --release --workspace --exclude fw-py --no-run --quiet
+mkdir -p target
+cargo test --release --workspace --exclude fw-py --no-run --quiet \
+  --message-format=json-render-diagnostics >target/test-executables.json
 # The same package set as the tests (fw-py has no benches): the features
 # unify the same way, so the release artifacts are reused, not rebuilt.
 cargo bench --workspace --exclude fw-py --no-run --quiet
-cargo test --release --workspace --exclude fw-py -- --include-ignored
+cargo test --release --workspace --exclude fw-py --doc --quiet
 
-echo "== Python package"
+# The Python module and its tests run beside the Rust tests: maturin's
+# build of fw-py is the only cargo call from here on, and the Rust test
+# executables run directly (scripts/run_tests.py), two at a time.
 if ! wait "$pip_job"; then
   cat "$pip_log"
   exit 1
 fi
-VIRTUAL_ENV="$PWD/.venv" PATH="$PWD/.venv/bin:$PATH" .venv/bin/maturin develop --release --quiet
-echo "== Python tests, both tiers"
-MPLBACKEND=Agg .venv/bin/python -m pytest tests/python -q -m "validation or not validation"
-# The scipy comparison and the paper-studies timing (benches/*.py) are
-# benchmarks, run by hand; here only checked to compile.
-.venv/bin/python -m py_compile benches/compare_scipy.py benches/paper_studies.py \
-  benches/studies_throughput.py benches/compare_results.py
+py_log=target/python-tests.log
+(
+  set -e
+  echo "== Python package"
+  VIRTUAL_ENV="$PWD/.venv" PATH="$PWD/.venv/bin:$PATH" .venv/bin/maturin develop --release --quiet
+  echo "== Python tests, both tiers"
+  MPLBACKEND=Agg .venv/bin/python -m pytest tests/python -q -m "validation or not validation"
+  # The scipy comparison and the paper-studies timing (benches/*.py) are
+  # benchmarks, run by hand; here only checked to compile.
+  .venv/bin/python -m py_compile benches/compare_scipy.py benches/paper_studies.py \
+    benches/studies_throughput.py benches/compare_results.py
+) >"$py_log" 2>&1 &
+py_job=$!
+
+echo "== Rust tests, both tiers"
+rust_status=0
+"$PY" scripts/run_tests.py target/test-executables.json || rust_status=$?
+py_status=0
+wait "$py_job" || py_status=$?
+cat "$py_log"
+if [ "$rust_status" -ne 0 ] || [ "$py_status" -ne 0 ]; then
+  echo "error: Rust tests exit $rust_status, Python exit $py_status" >&2
+  exit 1
+fi
