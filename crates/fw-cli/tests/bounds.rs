@@ -78,6 +78,11 @@ fn silent_nonsense_is_refused() {
             &["sweep", "--set", "A.hinge.stiffness=1"],
             "components[0].hinge",
         ),
+        // A plate beyond 200 x 200 elements: minutes of eigen-solve.
+        (
+            &["modes", "--set", "C.mesh=[400,400]"],
+            "components[2].mesh",
+        ),
     ] {
         assert_bad_input(args, key);
     }

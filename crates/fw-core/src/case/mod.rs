@@ -588,6 +588,18 @@ impl Case {
                 ));
             }
         }
+        let elements = c.mesh[0] * c.mesh[1];
+        if elements > MAX_PLATE_ELEMENTS {
+            return Err(Error::input(
+                format!("{p}.mesh"),
+                format!(
+                    "{} x {} = {elements} elements is beyond {MAX_PLATE_ELEMENTS} per plate \
+                     (a 200 x 200 plate has 121 k equations and takes tens of seconds per \
+                     eigen-solve; `fw modes --convergence` shows where the modes settle)",
+                    c.mesh[0], c.mesh[1]
+                ),
+            ));
+        }
         if c.strips == Some(0) {
             return Err(Error::input(format!("{p}.strips"), "must be at least 1"));
         }
@@ -1076,6 +1088,13 @@ fn set_in_table(
         )),
     }
 }
+
+/// Most DKQ elements of one plate (`mesh[0] × mesh[1]`): 200 × 200, about
+/// 121 k equations. The plate eigen-solve grows faster than linearly with
+/// it (sparse Cholesky fill-in): 200 × 200 takes tens of seconds on two
+/// cores, 400 × 400 more than five minutes; the first six duke modes move
+/// ≤ 1 % from 30 × 30 to 60 × 60 (docs/structure.md).
+pub const MAX_PLATE_ELEMENTS: usize = 40_000;
 
 /// The error for a hinge on the first component (`p` its key path).
 fn first_component_hinge(p: &str) -> Error {
