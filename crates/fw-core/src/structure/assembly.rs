@@ -2,10 +2,13 @@
 //!
 //! `K = Σₑ Lₑᵀ Kₑ Lₑ`, `M = Σₑ Lₑᵀ Mₑ Lₑ` over the DKQ/ACM elements of
 //! [`super::element`], stored as faer sparse column matrices (both
-//! triangles, duplicates summed). A clamped root (η = 0) is imposed by
-//! eliminating all three dofs of its nodes; a free plate keeps every dof.
+//! triangles, duplicates summed). K and M share one sparsity pattern
+//! (the same element connectivity): the entries' positions are sorted once
+//! and both matrices' values summed in that order. A clamped root (η = 0)
+//! is imposed by eliminating all three dofs of its nodes; a free plate
+//! keeps every dof.
 
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::{Pair, SparseColMat, SymbolicSparseColMat};
 
 use crate::error::{Error, Result};
 
@@ -84,6 +87,7 @@ pub fn assemble(spec: &PlateSpec) -> Result<PlateSystem> {
     let nu = spec.poisson_ratio;
     let rho_h = spec.areal_density();
     let cap = mesh.elements.len() * NDOF * NDOF;
+    let mut at = Vec::with_capacity(cap);
     let mut kt = Vec::with_capacity(cap);
     let mut mt = Vec::with_capacity(cap);
     for (e, conn) in mesh.elements.iter().enumerate() {
@@ -96,22 +100,23 @@ pub fn assemble(spec: &PlateSpec) -> Result<PlateSystem> {
             let Some(r) = eqs[a] else { continue };
             for b in 0..NDOF {
                 let Some(c) = eqs[b] else { continue };
-                kt.push(Triplet::new(r, c, Ke[a][b]));
-                mt.push(Triplet::new(r, c, Me[a][b]));
+                at.push(Pair::new(r, c));
+                kt.push(Ke[a][b]);
+                mt.push(Me[a][b]);
             }
         }
     }
-    if kt.iter().chain(mt.iter()).any(|t| !t.val.is_finite()) {
+    if kt.iter().chain(mt.iter()).any(|v| !v.is_finite()) {
         return Err(Error::Numerical {
             what: "non-finite entry in the plate stiffness or mass".into(),
         });
     }
-    let build = |t: &[Triplet<usize, usize, f64>], name: &str| {
-        SparseColMat::<usize, f64>::try_new_from_triplets(n_eq, n_eq, t).map_err(|e| {
-            Error::Numerical {
-                what: format!("building the sparse {name} matrix: {e:?}"),
-            }
-        })
+    let numerical = |what: String| Error::Numerical { what };
+    let (pattern, order) = SymbolicSparseColMat::<usize>::try_new_from_indices(n_eq, n_eq, &at)
+        .map_err(|e| numerical(format!("the sparsity pattern of the plate matrices: {e:?}")))?;
+    let build = |v: &[f64], name: &str| {
+        SparseColMat::<usize, f64>::new_from_argsort(pattern.clone(), &order, v)
+            .map_err(|e| numerical(format!("building the sparse {name} matrix: {e:?}")))
     };
     let K = build(&kt, "stiffness")?;
     let M = build(&mt, "mass")?;

@@ -18,7 +18,7 @@
 
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
-use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
+use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
 use faer::{Mat, MatMut, Side};
 
 use crate::error::{Error, Result};
@@ -92,6 +92,51 @@ pub fn spmv(A: SparseColMatRef<'_, usize, f64>, x: &[f64], y: &mut [f64]) {
             .map(|(&i, &a)| a * x[i])
             .sum();
     }
+}
+
+/// The lower triangle (i ≥ j) of `K + s M` for sparse K, M of one size,
+/// assembled column by column: `K_ij + s M_ij` where both have an entry,
+/// `K_ij` or `s M_ij` where one has (the sum of two terms does not depend
+/// on their order).
+fn shifted_lower(
+    K: SparseColMatRef<'_, usize, f64>,
+    M: SparseColMatRef<'_, usize, f64>,
+    s: f64,
+) -> SparseColMat<usize, f64> {
+    let n = K.ncols();
+    let cap = K.compute_nnz() / 2 + n;
+    let mut col_ptr = Vec::with_capacity(n + 1);
+    let mut row_idx = Vec::with_capacity(cap);
+    let mut val = Vec::with_capacity(cap);
+    let mut column: Vec<(usize, f64)> = Vec::new();
+    col_ptr.push(0);
+    for j in 0..n {
+        column.clear();
+        for (mat, scale) in [(K, 1.0), (M, s)] {
+            let rows = mat.symbolic().row_idx_of_col_raw(j);
+            for (&i, &v) in rows.iter().zip(mat.val_of_col(j)) {
+                if i >= j {
+                    column.push((i, scale * v));
+                }
+            }
+        }
+        column.sort_unstable_by_key(|e| e.0);
+        for &(i, v) in &column {
+            if row_idx.len() > col_ptr[j] && row_idx.last() == Some(&i) {
+                if let Some(last) = val.last_mut() {
+                    *last += v;
+                }
+            } else {
+                row_idx.push(i);
+                val.push(v);
+            }
+        }
+        col_ptr.push(row_idx.len());
+    }
+    SparseColMat::new(
+        SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx),
+        val,
+    )
 }
 
 /// `aᵀb` with four vector accumulators, vectorised with the instruction set
@@ -270,22 +315,7 @@ pub fn lowest_eigenpairs(
     .min(n_avail);
 
     // A = K − σ M, lower triangle, factored.
-    let mut trip = Vec::with_capacity(K.compute_nnz() + M.compute_nnz());
-    for (mat, scale) in [(K, 1.0), (M, -sigma)] {
-        let sym = mat.symbolic();
-        for j in 0..n {
-            for (&i, &v) in sym.row_idx_of_col_raw(j).iter().zip(mat.val_of_col(j)) {
-                if i >= j {
-                    trip.push(Triplet::new(i, j, scale * v));
-                }
-            }
-        }
-    }
-    let A = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &trip).map_err(|e| {
-        Error::Numerical {
-            what: format!("building K − σM: {e:?}"),
-        }
-    })?;
+    let A = shifted_lower(K, M, -sigma);
     let singular = |e: String| Error::Singular {
         what: format!("Cholesky of K − σM (σ = {sigma:e}): {e}"),
     };
