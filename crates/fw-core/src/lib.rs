@@ -46,6 +46,7 @@ pub mod geometry;
 mod keyword;
 pub mod pipeline;
 pub mod report;
+mod smallmat;
 pub mod structure;
 pub mod timedomain;
 

@@ -45,11 +45,13 @@ use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{Mat, c64};
 
 use crate::error::{Error, Result};
+use crate::smallmat::{self, Split};
 
 use super::operator::{AeroOperator, LatticeSystem, WakeLayout, modal_pair};
 use super::wake::for_each_coefficient;
 
 /// A real matrix as a complex one.
+#[cfg(test)]
 pub(crate) fn to_complex(m: &Mat<f64>) -> Mat<c64> {
     Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0))
 }
@@ -85,8 +87,6 @@ pub struct LatticeTransfer {
     PXp: Mat<f64>,
     /// `F₋X` (R × 2R).
     PXm: Mat<f64>,
-    /// `S X` as complex (the right-hand sides of the per-z solve).
-    SXc: Mat<c64>,
     /// D₀ = F_g B_in (R × 2R).
     pub D0: Mat<f64>,
     /// D₁ = F₊ B_in (R × 2R).
@@ -376,7 +376,6 @@ impl LatticeTransfer {
             z_rows: ns + R,
             z_stride,
             FJ1,
-            SXc: to_complex(&SX),
             SX,
             PXp: Fp * &X,
             PXm: Fm * &X,
@@ -416,7 +415,6 @@ impl LatticeTransfer {
             z_rows: ns + R,
             z_stride,
             FJ1: Tt * &self.FJ1,
-            SXc: to_complex(&(&self.SX * &TT)),
             SX: &self.SX * &TT,
             PXp: Tt * &self.PXp * &TT,
             PXm: Tt * &self.PXm * &TT,
@@ -430,77 +428,167 @@ impl LatticeTransfer {
         self.n_wing + self.n_wake
     }
 
-    /// `H(z)` and `dH/dz` (R × 2R, module doc).
-    fn full_transfer(&self, z: c64) -> (Mat<c64>, Mat<c64>) {
+    /// Scratch space of [`LatticeTransfer::transfer_simd`] for this
+    /// lattice.
+    pub(crate) fn work(&self) -> TransferWork {
+        let ns = self.strips.len();
+        let R = self.D0.nrows();
+        let longest = self.strips.iter().map(|s| s.1).max().unwrap_or(0);
+        TransferWork {
+            coef: Vec::with_capacity(longest),
+            out: vec![0.0; 4 * self.z_stride],
+            V: Split::zeros(self.z_rows * ns),
+            Vd: Split::zeros(self.z_rows * ns),
+            C: Split::zeros(ns * ns),
+            perm: vec![0; ns],
+            Y: Split::zeros(ns * 2 * R),
+            Yd: Split::zeros(ns * 2 * R),
+        }
+    }
+
+    /// `G(z) = H(z) − D₀ − z D₁` and `dG/dz` into `G`, `Gd` (R × 2R each,
+    /// row-major, from the inputs `(ν̇, Uν)` to the generalized forces
+    /// per ρU, in step units; module doc), with the scratch `w` of
+    /// [`LatticeTransfer::work`], in the instruction set `simd`: per strip
+    /// the wake sums `[S V; zF₊V + F₋V]` and their z-derivative, then
+    /// `Y = C⁻¹ S X`, `Y' = −C⁻¹ S V' Y` and `H = zF₊X + F₋X − (zF₊V +
+    /// F₋V) Y`.
+    #[inline(always)]
+    pub(crate) fn transfer_simd<S: pulp::Simd>(
+        &self,
+        simd: S,
+        z: c64,
+        w: &mut TransferWork,
+        G: &mut Split,
+        Gd: &mut Split,
+    ) {
         let ns = self.strips.len();
         let R = self.D0.nrows();
         let (rows, stride) = (self.z_rows, self.z_stride);
         let one = c64::new(1.0, 0.0);
-        // [S V; zF₊V + F₋V] and its z-derivative, column s from strip s.
-        let mut V = Mat::<c64>::zeros(rows, ns);
-        let mut Vd = Mat::<c64>::zeros(rows, ns);
-        let longest = self.strips.iter().map(|s| s.1).max().unwrap_or(0);
-        let mut coef: Vec<[f64; 4]> = Vec::with_capacity(longest);
-        let mut out = vec![0.0; 4 * stride];
-        let arch = pulp::Arch::new();
         for (s, &(col0, nk)) in self.strips.iter().enumerate() {
-            coef.clear();
+            w.coef.clear();
+            let coef = &mut w.coef;
             for_each_coefficient(z, nk, self.relaxation, |_, c, cd| {
                 coef.push([c.re, c.im, cd.re, cd.im]);
             });
-            arch.dispatch(StripSums {
-                cols: &self.Z[col0 * stride..(col0 + nk) * stride],
-                stride,
-                coef: &coef,
-                out: &mut out,
-            });
-            for i in 0..rows {
-                V[(i, s)] = c64::new(out[i], out[stride + i]);
-                Vd[(i, s)] = c64::new(out[2 * stride + i], out[3 * stride + i]);
+            pulp::WithSimd::with_simd(
+                StripSums {
+                    cols: &self.Z[col0 * stride..(col0 + nk) * stride],
+                    stride,
+                    coef: &w.coef,
+                    out: &mut w.out,
+                },
+                simd,
+            );
+            let (out, c) = (&w.out, s * rows..(s + 1) * rows);
+            w.V.re[c.clone()].copy_from_slice(&out[..rows]);
+            w.V.im[c.clone()].copy_from_slice(&out[stride..stride + rows]);
+            w.Vd.re[c.clone()].copy_from_slice(&out[2 * stride..2 * stride + rows]);
+            w.Vd.im[c].copy_from_slice(&out[3 * stride..3 * stride + rows]);
+        }
+        // C = I + S V (row-major), factored; Y = C⁻¹ S X; Y' = −C⁻¹ (S V') Y
+        // (n_s × 2R, row-major: one vector operation per term).
+        let m = 2 * R;
+        for i in 0..ns {
+            for j in 0..ns {
+                w.C.set(i * ns + j, w.V.get(j * rows + i));
+            }
+            w.C.re[i * ns + i] += 1.0;
+            for j in 0..m {
+                w.Y.re[i * m + j] = self.SX[(i, j)];
             }
         }
-        let C = Mat::<c64>::from_fn(
-            ns,
-            ns,
-            |i, j| {
-                if i == j { one + V[(i, j)] } else { V[(i, j)] }
-            },
-        );
-        let lu = C.partial_piv_lu();
-        let SVd = Vd.subrows(0, ns).to_owned();
-        let Y = lu.solve(&self.SXc);
-        let Yd = -lu.solve(&SVd * &Y);
-        // zF₊V + F₋V = (1 − z) F₊J_1 + Σ c_k W_k (module doc).
-        let A1 = Mat::<c64>::from_fn(R, ns, |i, j| (one - z) * self.FJ1[(i, j)] + V[(ns + i, j)]);
-        let A1d = Mat::<c64>::from_fn(R, ns, |i, j| Vd[(ns + i, j)] - self.FJ1[(i, j)]);
-        let AY = &A1 * &Y;
-        let AdY = &A1d * &Y;
-        let AYd = &A1 * &Yd;
-        // H = (zF₊ + F₋) Γ_wing per u, Γ_wing = (X − V C⁻¹ S X) u.
-        let Q = Mat::<c64>::from_fn(R, 2 * R, |i, j| {
-            z * self.PXp[(i, j)] + self.PXm[(i, j)] - AY[(i, j)]
-        });
-        let Qd = Mat::<c64>::from_fn(R, 2 * R, |i, j| {
-            self.PXp[(i, j)] - AdY[(i, j)] - AYd[(i, j)]
-        });
-        (Q, Qd)
+        w.Y.im.fill(0.0);
+        smallmat::lu_in_place(simd, &mut w.C, ns, &mut w.perm);
+        smallmat::lu_solve(simd, &w.C, ns, &w.perm, &mut w.Y);
+        w.Yd.re.fill(0.0);
+        w.Yd.im.fill(0.0);
+        for i in 0..ns {
+            let r = i * m..(i + 1) * m;
+            let (ydr, ydi) = (&mut w.Yd.re[r.clone()], &mut w.Yd.im[r]);
+            for k in 0..ns {
+                let yk = k * m..(k + 1) * m;
+                let svd = w.Vd.get(k * rows + i);
+                smallmat::caxpy(simd, ydr, ydi, &w.Y.re[yk.clone()], &w.Y.im[yk], svd);
+            }
+        }
+        smallmat::lu_solve(simd, &w.C, ns, &w.perm, &mut w.Yd);
+        // zF₊V + F₋V = (1 − z) F₊J_1 + Σ c_k W_k (module doc) and its
+        // z-derivative Σ c_k' W_k − F₊J_1 (entry (i, s) of strip s);
+        // G = H − D₀ − z D₁ (R × 2R, row-major).
+        let omz = one - z;
+        for i in 0..R {
+            let r = i * m..(i + 1) * m;
+            let (gr, gi) = (&mut G.re[r.clone()], &mut G.im[r.clone()]);
+            let (gdr, gdi) = (&mut Gd.re[r.clone()], &mut Gd.im[r]);
+            for j in 0..m {
+                let (pp, pm) = (self.PXp[(i, j)], self.PXm[(i, j)]);
+                let (d0, d1) = (self.D0[(i, j)], self.D1[(i, j)]);
+                let g = z * (pp - d1) + (pm - d0);
+                gr[j] = g.re;
+                gi[j] = g.im;
+                gdr[j] = pp - d1;
+                gdi[j] = 0.0;
+            }
+            for s in 0..ns {
+                let f = self.FJ1[(i, s)];
+                let v = s * rows + ns + i;
+                let a1 = omz * f + w.V.get(v);
+                let a1d = w.Vd.get(v) - f;
+                let ys = s * m..(s + 1) * m;
+                let (yr, yi) = (&w.Y.re[ys.clone()], &w.Y.im[ys.clone()]);
+                let (ydr, ydi) = (&w.Yd.re[ys.clone()], &w.Yd.im[ys]);
+                smallmat::caxpy(simd, gr, gi, yr, yi, a1);
+                smallmat::caxpy(simd, gdr, gdi, yr, yi, a1d);
+                smallmat::caxpy(simd, gdr, gdi, ydr, ydi, a1);
+            }
+        }
+    }
+
+    /// `G(z) = H(z) − D₀ − z D₁` and `dG/dz` (R × 2R each, from the inputs
+    /// `(ν̇, Uν)` to the generalized forces per ρU, in step units; module
+    /// doc; [`LatticeTransfer::transfer_simd`] into new matrices).
+    pub fn transfer(&self, z: c64) -> (Mat<c64>, Mat<c64>) {
+        struct Eval<'a>(&'a LatticeTransfer, c64);
+        impl pulp::WithSimd for Eval<'_> {
+            type Output = (Split, Split);
+            #[inline(always)]
+            fn with_simd<S: pulp::Simd>(self, simd: S) -> (Split, Split) {
+                let (t, z) = (self.0, self.1);
+                let R = t.D0.nrows();
+                let (mut g, mut gd) = (Split::zeros(2 * R * R), Split::zeros(2 * R * R));
+                t.transfer_simd(simd, z, &mut t.work(), &mut g, &mut gd);
+                (g, gd)
+            }
+        }
+        let R = self.D0.nrows();
+        let (g, gd) = pulp::Arch::new().dispatch(Eval(self, z));
+        (
+            Mat::from_fn(R, 2 * R, |i, j| g.get(i * 2 * R + j)),
+            Mat::from_fn(R, 2 * R, |i, j| gd.get(i * 2 * R + j)),
+        )
     }
 }
 
-impl LatticeTransfer {
-    /// `G(z) = H(z) − D₀ − z D₁` and `dG/dz` (R × 2R each, from the inputs
-    /// `(ν̇, Uν)` to the generalized forces per ρU, in step units; module
-    /// doc).
-    pub fn transfer(&self, z: c64) -> (Mat<c64>, Mat<c64>) {
-        let (mut H, mut Hd) = self.full_transfer(z);
-        for j in 0..H.ncols() {
-            for i in 0..H.nrows() {
-                H[(i, j)] -= self.D0[(i, j)] + z * self.D1[(i, j)];
-                Hd[(i, j)] -= self.D1[(i, j)];
-            }
-        }
-        (H, Hd)
-    }
+/// Scratch space of [`LatticeTransfer::transfer_simd`] (the wake sums, the
+/// strip system and its solutions, split complex), made once
+/// per Newton run by [`LatticeTransfer::work`].
+pub(crate) struct TransferWork {
+    coef: Vec<[f64; 4]>,
+    out: Vec<f64>,
+    /// `[S V; zF₊V + F₋V]` ((n_s + R) × n_s), strip s's column at
+    /// `s (n_s + R)`.
+    V: Split,
+    /// Its z-derivative.
+    Vd: Split,
+    /// `C = I + S V` (n_s × n_s, row-major), then its LU factors.
+    C: Split,
+    perm: Vec<usize>,
+    /// `C⁻¹ S X` (n_s × 2R, row-major).
+    Y: Split,
+    /// Its z-derivative.
+    Yd: Split,
 }
 
 #[cfg(test)]

@@ -55,7 +55,8 @@ use faer::{Mat, c64};
 use crate::error::{Error, Result};
 
 use crate::aero::LatticeTransfer;
-use crate::aero::transfer::to_complex;
+use crate::aero::transfer::TransferWork;
+use crate::smallmat::{self, Split};
 
 use super::discretize::Scheme;
 use super::structure::{StructuralBlocks, Structure};
@@ -160,45 +161,136 @@ pub struct Condensed<'a> {
     lattice: &'a LatticeTransfer,
     /// The structural blocks at this speed.
     pub coupling: Coupling,
-    Kc: Mat<c64>,
-    Xc: Mat<c64>,
+    /// Rows of T, 2R.
+    n: usize,
+    /// K (2R × R, row-major).
+    k: Vec<f64>,
+    /// X_x (2R × 2R, row-major).
+    x: Vec<f64>,
+}
+
+/// Scratch space of one Newton run (no allocation per evaluation): the
+/// transfer function's, G and G′ (R × 2R), T and T′ (2R × 2R, T then its
+/// LU factors with the pivots `perm`), split complex, row-major.
+struct NewtonWork {
+    transfer: TransferWork,
+    G: Split,
+    Gd: Split,
+    T: Split,
+    Td: Split,
+    perm: Vec<usize>,
+}
+
+/// One evaluation of [`Condensed::log_derivative`] in the instruction set
+/// found at run time (pulp dispatch).
+struct LogDerivative<'c, 'a, 'w> {
+    sys: &'c Condensed<'a>,
+    lam: c64,
+    w: &'w mut NewtonWork,
+}
+
+impl pulp::WithSimd for LogDerivative<'_, '_, '_> {
+    type Output = c64;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> c64 {
+        let LogDerivative { sys, lam, w } = self;
+        let dt = sys.coupling.dt;
+        let z = (lam * dt).exp();
+        sys.t_into(simd, z, w);
+        smallmat::lu_in_place(simd, &mut w.T, sys.n, &mut w.perm);
+        smallmat::lu_solve(simd, &w.T, sys.n, &w.perm, &mut w.Td);
+        let tr: c64 = (0..sys.n).map(|i| w.Td.get(i * sys.n + i)).sum();
+        tr * z * dt
+    }
 }
 
 impl<'a> Condensed<'a> {
     /// The condensed system of `lattice` at one speed, from its structural
     /// blocks there ([`coupling`]).
     pub fn new(lattice: &'a LatticeTransfer, coupling: Coupling) -> Self {
+        let row_major = |m: &Mat<f64>| -> Vec<f64> {
+            (0..m.nrows())
+                .flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)]))
+                .collect()
+        };
         Condensed {
             lattice,
-            Kc: to_complex(&coupling.K),
-            Xc: to_complex(&coupling.Xx),
+            n: coupling.Xx.nrows(),
+            k: row_major(&coupling.K),
+            x: row_major(&coupling.Xx),
             coupling,
+        }
+    }
+
+    fn work(&self) -> NewtonWork {
+        let (n, R) = (self.n, self.n / 2);
+        NewtonWork {
+            transfer: self.lattice.work(),
+            G: Split::zeros(R * n),
+            Gd: Split::zeros(R * n),
+            T: Split::zeros(n * n),
+            Td: Split::zeros(n * n),
+            perm: vec![0; n],
+        }
+    }
+
+    /// `T(z) = zI − X_x − K G(z) S_U` and `T'(z) = I − K G'(z) S_U` into
+    /// `w.T`, `w.Td` (row-major; K real: row i of K G S_U is Σ_m K_im
+    /// times row m of G S_U).
+    #[inline(always)]
+    fn t_into<S: pulp::Simd>(&self, simd: S, z: c64, w: &mut NewtonWork) {
+        let (n, R) = (self.n, self.n / 2);
+        self.lattice
+            .transfer_simd(simd, z, &mut w.transfer, &mut w.G, &mut w.Gd);
+        let su = &self.coupling.su;
+        for m in 0..R {
+            for (j, &s) in su.iter().enumerate() {
+                let k = m * n + j;
+                w.G.set(k, w.G.get(k) * s);
+                w.Gd.set(k, w.Gd.get(k) * s);
+            }
+        }
+        for i in 0..n {
+            let r = i * n..(i + 1) * n;
+            let (tr, ti) = (&mut w.T.re[r.clone()], &mut w.T.im[r.clone()]);
+            let (tdr, tdi) = (&mut w.Td.re[r.clone()], &mut w.Td.im[r.clone()]);
+            for (t, &x) in tr.iter_mut().zip(&self.x[r]) {
+                *t = -x;
+            }
+            ti.fill(0.0);
+            tdr.fill(0.0);
+            tdi.fill(0.0);
+            tr[i] += z.re;
+            ti[i] += z.im;
+            tdr[i] += 1.0;
+            for m in 0..R {
+                let k = self.k[i * R + m];
+                let g = m * n..(m + 1) * n;
+                let (gr, gi) = (&w.G.re[g.clone()], &w.G.im[g.clone()]);
+                smallmat::raxpy(simd, tr, ti, gr, gi, k);
+                smallmat::raxpy(simd, tdr, tdi, &w.Gd.re[g.clone()], &w.Gd.im[g], k);
+            }
         }
     }
 
     /// `T(z)` and `dT/dz` (both 2R × 2R).
     pub fn t_and_derivative(&self, z: c64) -> (Mat<c64>, Mat<c64>) {
-        let (mut G, mut Gd) = self.lattice.transfer(z);
-        let su = &self.coupling.su;
-        for j in 0..G.ncols() {
-            for i in 0..G.nrows() {
-                G[(i, j)] *= su[j];
-                Gd[(i, j)] *= su[j];
+        struct Eval<'c, 'a, 'w>(&'c Condensed<'a>, c64, &'w mut NewtonWork);
+        impl pulp::WithSimd for Eval<'_, '_, '_> {
+            type Output = ();
+            #[inline(always)]
+            fn with_simd<S: pulp::Simd>(self, simd: S) {
+                self.0.t_into(simd, self.1, self.2)
             }
         }
-        let KG = &self.Kc * &G;
-        let KGd = &self.Kc * &Gd;
-        let n = self.Xc.nrows();
-        let (zero, one) = (c64::new(0.0, 0.0), c64::new(1.0, 0.0));
-        let T = Mat::<c64>::from_fn(n, n, |i, j| {
-            let d = if i == j { z } else { zero };
-            d - self.Xc[(i, j)] - KG[(i, j)]
-        });
-        let Td = Mat::<c64>::from_fn(n, n, |i, j| {
-            let d = if i == j { one } else { zero };
-            d - KGd[(i, j)]
-        });
-        (T, Td)
+        let mut w = self.work();
+        pulp::Arch::new().dispatch(Eval(self, z, &mut w));
+        let n = self.n;
+        (
+            Mat::from_fn(n, n, |i, j| w.T.get(i * n + j)),
+            Mat::from_fn(n, n, |i, j| w.Td.get(i * n + j)),
+        )
     }
 
     /// Every root λ [1/s] (Im λ ≥ 0) of the coupled map in the disc
@@ -214,7 +306,7 @@ impl<'a> Condensed<'a> {
     /// rank tolerance. `None` if the disc holds as many roots as T has
     /// rows (too many to separate with A₀, A₁).
     pub fn contour_roots(&self, center: c64, radius: f64) -> Result<Option<Vec<c64>>> {
-        let n = self.Xc.nrows();
+        let n = self.n;
         let dt = self.coupling.dt;
         let m = DISC_POINTS;
         let mut A0 = Mat::<c64>::zeros(n, n);
@@ -316,8 +408,9 @@ impl<'a> Condensed<'a> {
         let dt = self.coupling.dt;
         let mut lam = guess;
         let one = c64::new(1.0, 0.0);
+        let mut w = self.work();
         for it in 1..=MAX_ITERATIONS {
-            let (mut dlog, lu) = self.log_derivative(lam);
+            let mut dlog = self.log_derivative(lam, &mut w);
             for &l in deflate {
                 dlog -= one / (lam - l);
                 if l.im != 0.0 {
@@ -347,7 +440,7 @@ impl<'a> Condensed<'a> {
                 // The last factorisation is within the Newton tolerance of
                 // the root: one inverse-iteration step there gives the null
                 // vectors (conjugated with the root).
-                if let Some((v, u)) = null_vectors(&lu, self.Xc.nrows()) {
+                if let Some((v, u)) = null_vectors(&w.T, &w.perm, self.n) {
                     let c = |x: Vec<c64>| {
                         if conj {
                             x.iter().map(|a| a.conj()).collect()
@@ -368,28 +461,21 @@ impl<'a> Condensed<'a> {
         Ok(None)
     }
 
-    /// `d/dλ ln det T(z)` at `z = e^{λΔt}`, `Δt z tr(T(z)⁻¹ T'(z))`, with
-    /// the LU factors of T(z).
-    fn log_derivative(&self, lam: c64) -> (c64, faer::linalg::solvers::PartialPivLu<c64>) {
-        let dt = self.coupling.dt;
-        let z = (lam * dt).exp();
-        let (T, Td) = self.t_and_derivative(z);
-        let lu = T.partial_piv_lu();
-        let Y = lu.solve(&Td);
-        let tr: c64 = (0..Y.nrows()).map(|i| Y[(i, i)]).sum();
-        (tr * z * dt, lu)
+    /// `d/dλ ln det T(z)` at `z = e^{λΔt}`, `Δt z tr(T(z)⁻¹ T'(z))`,
+    /// leaving the LU factors of T(z) in `w`.
+    fn log_derivative(&self, lam: c64, w: &mut NewtonWork) -> c64 {
+        pulp::Arch::new().dispatch(LogDerivative { sys: self, lam, w })
     }
 
     /// Null vectors and the error bound at a converged root.
     fn finish(&self, lambda: c64, iterations: usize) -> Result<BranchRoot> {
-        let dt = self.coupling.dt;
-        let n = self.Xc.nrows();
+        let n = self.n;
         let mut lam = lambda;
+        let mut w = self.work();
         for attempt in 0..3 {
-            let z = (lam * dt).exp();
-            let (T, _) = self.t_and_derivative(z);
-            let lu = T.partial_piv_lu();
-            if let Some((v, u)) = null_vectors(&lu, n) {
+            // The LU of T(z) (the log-derivative's trace is not needed).
+            self.log_derivative(lam, &mut w);
+            if let Some((v, u)) = null_vectors(&w.T, &w.perm, n) {
                 return Ok(BranchRoot {
                     lambda,
                     right: v,
@@ -455,22 +541,20 @@ fn static_root_at_one(T: &Mat<c64>, Td: &Mat<c64>) -> bool {
 }
 
 /// Right and left null vectors (unit norm) of a nearly singular T from its
-/// factorisation: one inverse-iteration step from a fixed generic vector
-/// (deterministic); `None` if the factorisation is exactly singular.
-fn null_vectors(
-    lu: &faer::linalg::solvers::PartialPivLu<c64>,
-    n: usize,
-) -> Option<(Vec<c64>, Vec<c64>)> {
-    let b = Mat::<c64>::from_fn(n, 1, |i, _| c64::new(1.0, 0.3 * i as f64 / n as f64));
-    let mut v = b.clone();
-    lu.solve_in_place(v.as_mut());
-    let mut u = b;
-    lu.solve_adjoint_in_place(u.as_mut());
-    let (nv, nu) = (v.norm_l2(), u.norm_l2());
+/// LU factors `lu`, `perm` ([`smallmat::lu_in_place`]): one
+/// inverse-iteration step from a fixed generic vector (deterministic);
+/// `None` if the factorisation is exactly singular.
+fn null_vectors(lu: &Split, perm: &[usize], n: usize) -> Option<(Vec<c64>, Vec<c64>)> {
+    let b: Vec<c64> = (0..n)
+        .map(|i| c64::new(1.0, 0.3 * i as f64 / n as f64))
+        .collect();
+    let (v, u) = smallmat::solve_both(lu, n, perm, &b);
+    let norm = |x: &[c64]| x.iter().map(|a| a.norm_sqr()).sum::<f64>().sqrt();
+    let (nv, nu) = (norm(&v), norm(&u));
     if nv.is_finite() && nu.is_finite() && nv > 0.0 && nu > 0.0 {
         Some((
-            (0..n).map(|i| v[(i, 0)] / nv).collect(),
-            (0..n).map(|i| u[(i, 0)] / nu).collect(),
+            v.iter().map(|a| a / nv).collect(),
+            u.iter().map(|a| a / nu).collect(),
         ))
     } else {
         None

@@ -1,0 +1,320 @@
+//! Small dense complex kernels of the fast path's per-speed algebra (the
+//! n_s × n_s strip solve of [`crate::aero::transfer`], the 2R × 2R system
+//! T(z) of [`crate::aeroelastic::condensed`]): LU with partial pivoting,
+//! its solves and `y ← y − a x` on split-complex row-major storage
+//! ([`Split`]) that the caller owns, so that a Newton run evaluates T(z)
+//! without allocating. A block of right-hand sides is stored with each
+//! row's entries contiguous: every elimination step and every product
+//! term is one vector operation over the 2R inputs.
+//!
+//! The vector kernels are generic over the instruction set (pulp, faer's
+//! SIMD layer: the caller dispatches once per evaluation, AVX2 with FMA
+//! where the CPU has it, scalar otherwise; deterministic for a given
+//! CPU). Real and imaginary parts in separate arrays make `y ← y − a x`
+//! four fused multiply-adds per lane.
+
+use faer::c64;
+use pulp::Simd;
+
+/// A complex matrix, row-major, real and imaginary parts apart: entry
+/// (i, j) of a matrix of w columns at `i w + j`.
+#[derive(Debug, Clone)]
+pub(crate) struct Split {
+    /// Real parts.
+    pub(crate) re: Vec<f64>,
+    /// Imaginary parts.
+    pub(crate) im: Vec<f64>,
+}
+
+impl Split {
+    /// `len` zeros.
+    pub(crate) fn zeros(len: usize) -> Self {
+        Split {
+            re: vec![0.0; len],
+            im: vec![0.0; len],
+        }
+    }
+
+    /// Entry `k`.
+    pub(crate) fn get(&self, k: usize) -> c64 {
+        c64::new(self.re[k], self.im[k])
+    }
+
+    /// Set entry `k`.
+    pub(crate) fn set(&mut self, k: usize, v: c64) {
+        self.re[k] = v.re;
+        self.im[k] = v.im;
+    }
+}
+
+/// `y ← y − a x` (complex a, x, y of one length).
+#[inline(always)]
+pub(crate) fn caxpy<S: Simd>(
+    simd: S,
+    yr: &mut [f64],
+    yi: &mut [f64],
+    xr: &[f64],
+    xi: &[f64],
+    a: c64,
+) {
+    let n = yr.len();
+    let (yrh, yrt) = S::as_mut_simd_f64s(yr);
+    let (yih, yit) = S::as_mut_simd_f64s(&mut yi[..n]);
+    let (xrh, xrt) = S::as_simd_f64s(&xr[..n]);
+    let (xih, xit) = S::as_simd_f64s(&xi[..n]);
+    let (nar, nai, ai) = (
+        simd.splat_f64s(-a.re),
+        simd.splat_f64s(-a.im),
+        simd.splat_f64s(a.im),
+    );
+    for (((yr, yi), &xr), &xi) in yrh.iter_mut().zip(yih.iter_mut()).zip(xrh).zip(xih) {
+        *yr = simd.mul_add_e_f64s(ai, xi, simd.mul_add_e_f64s(nar, xr, *yr));
+        *yi = simd.mul_add_e_f64s(nai, xr, simd.mul_add_e_f64s(nar, xi, *yi));
+    }
+    for (((yr, yi), &xr), &xi) in yrt.iter_mut().zip(yit.iter_mut()).zip(xrt).zip(xit) {
+        *yr -= a.re * xr - a.im * xi;
+        *yi -= a.re * xi + a.im * xr;
+    }
+}
+
+/// `y ← y − a x` (real a, complex x and y of one length).
+#[inline(always)]
+pub(crate) fn raxpy<S: Simd>(
+    simd: S,
+    yr: &mut [f64],
+    yi: &mut [f64],
+    xr: &[f64],
+    xi: &[f64],
+    a: f64,
+) {
+    let n = yr.len();
+    let (yrh, yrt) = S::as_mut_simd_f64s(yr);
+    let (yih, yit) = S::as_mut_simd_f64s(&mut yi[..n]);
+    let (xrh, xrt) = S::as_simd_f64s(&xr[..n]);
+    let (xih, xit) = S::as_simd_f64s(&xi[..n]);
+    let na = simd.splat_f64s(-a);
+    for (((yr, yi), &xr), &xi) in yrh.iter_mut().zip(yih.iter_mut()).zip(xrh).zip(xih) {
+        *yr = simd.mul_add_e_f64s(na, xr, *yr);
+        *yi = simd.mul_add_e_f64s(na, xi, *yi);
+    }
+    for (((yr, yi), &xr), &xi) in yrt.iter_mut().zip(yit.iter_mut()).zip(xrt).zip(xit) {
+        *yr -= a * xr;
+        *yi -= a * xi;
+    }
+}
+
+/// `y ← a y` (complex a and y).
+#[inline(always)]
+fn cscale<S: Simd>(simd: S, yr: &mut [f64], yi: &mut [f64], a: c64) {
+    let n = yr.len();
+    let (yrh, yrt) = S::as_mut_simd_f64s(yr);
+    let (yih, yit) = S::as_mut_simd_f64s(&mut yi[..n]);
+    let (ar, ai, nai) = (
+        simd.splat_f64s(a.re),
+        simd.splat_f64s(a.im),
+        simd.splat_f64s(-a.im),
+    );
+    for (yr, yi) in yrh.iter_mut().zip(yih.iter_mut()) {
+        let (r, i) = (*yr, *yi);
+        *yr = simd.mul_add_e_f64s(nai, i, simd.mul_f64s(ar, r));
+        *yi = simd.mul_add_e_f64s(ai, r, simd.mul_f64s(ar, i));
+    }
+    for (yr, yi) in yrt.iter_mut().zip(yit.iter_mut()) {
+        let y = a * c64::new(*yr, *yi);
+        *yr = y.re;
+        *yi = y.im;
+    }
+}
+
+/// Rows `i` and `k < i` of a row-major split matrix with `w` columns:
+/// row i mutable, row k shared, from column `from` on.
+#[inline(always)]
+fn two_rows(m: &mut Split, w: usize, k: usize, i: usize, from: usize) -> RowPair<'_> {
+    let (hr, tr) = m.re.split_at_mut(i * w);
+    let (hi, ti) = m.im.split_at_mut(i * w);
+    RowPair {
+        yr: &mut tr[from..w],
+        yi: &mut ti[from..w],
+        xr: &hr[k * w + from..(k + 1) * w],
+        xi: &hi[k * w + from..(k + 1) * w],
+    }
+}
+
+/// A target row and a source row (see [`two_rows`]).
+struct RowPair<'a> {
+    yr: &'a mut [f64],
+    yi: &'a mut [f64],
+    xr: &'a [f64],
+    xi: &'a [f64],
+}
+
+/// `P A = L U` in place for the n × n matrix `a`, **row-major** (L unit
+/// lower, U upper, both in `a`; row k swapped with row `perm[k]` at step
+/// k), partial pivoting on |re| + |im| (as faer's). A zero pivot is
+/// divided by as it stands (the factors turn non-finite, which the callers
+/// test for: an exactly singular matrix).
+#[inline(always)]
+pub(crate) fn lu_in_place<S: Simd>(simd: S, a: &mut Split, n: usize, perm: &mut [usize]) {
+    let one = c64::new(1.0, 0.0);
+    for (k, pk) in perm.iter_mut().enumerate().take(n) {
+        let mut p = k;
+        let mut best = a.re[k * n + k].abs() + a.im[k * n + k].abs();
+        for i in k + 1..n {
+            let v = a.re[i * n + k].abs() + a.im[i * n + k].abs();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        *pk = p;
+        if p != k {
+            for j in 0..n {
+                a.re.swap(k * n + j, p * n + j);
+                a.im.swap(k * n + j, p * n + j);
+            }
+        }
+        let inv = one / a.get(k * n + k);
+        for i in k + 1..n {
+            let l = a.get(i * n + k) * inv;
+            a.set(i * n + k, l);
+            let r = two_rows(a, n, k, i, k + 1);
+            caxpy(simd, r.yr, r.yi, r.xr, r.xi, l);
+        }
+    }
+}
+
+/// `A⁻¹ B` in place for the n × r block `b` (**row-major**, the r
+/// right-hand sides of a row contiguous, so that each elimination step is
+/// one vector operation over them), from the factors of [`lu_in_place`].
+#[inline(always)]
+pub(crate) fn lu_solve<S: Simd>(simd: S, lu: &Split, n: usize, perm: &[usize], b: &mut Split) {
+    let r = b.re.len() / n.max(1);
+    for (k, &p) in perm.iter().enumerate() {
+        if p != k {
+            for c in 0..r {
+                b.re.swap(k * r + c, p * r + c);
+                b.im.swap(k * r + c, p * r + c);
+            }
+        }
+    }
+    for k in 0..n {
+        for i in k + 1..n {
+            let l = lu.get(i * n + k);
+            let rows = two_rows(b, r, k, i, 0);
+            caxpy(simd, rows.yr, rows.yi, rows.xr, rows.xi, l);
+        }
+    }
+    let one = c64::new(1.0, 0.0);
+    for k in (0..n).rev() {
+        let inv = one / lu.get(k * n + k);
+        cscale(
+            simd,
+            &mut b.re[k * r..(k + 1) * r],
+            &mut b.im[k * r..(k + 1) * r],
+            inv,
+        );
+        for i in 0..k {
+            let u = lu.get(i * n + k);
+            // Row i < k from row k: split after row k.
+            let (hr, tr) = b.re.split_at_mut(k * r);
+            let (hi, ti) = b.im.split_at_mut(k * r);
+            caxpy(
+                simd,
+                &mut hr[i * r..(i + 1) * r],
+                &mut hi[i * r..(i + 1) * r],
+                &tr[..r],
+                &ti[..r],
+                u,
+            );
+        }
+    }
+}
+
+/// `A⁻¹ b` and `A⁻ᴴ b` for one vector b of n, from the factors of
+/// [`lu_in_place`] (`Aᴴ = Uᴴ Lᴴ P`); scalar (once per converged root).
+pub(crate) fn solve_both(lu: &Split, n: usize, perm: &[usize], b: &[c64]) -> (Vec<c64>, Vec<c64>) {
+    let mut v = Split::zeros(n);
+    for (k, x) in b.iter().enumerate() {
+        v.set(k, *x);
+    }
+    lu_solve(pulp::Scalar, lu, n, perm, &mut v);
+    let mut u = b.to_vec();
+    for k in 0..n {
+        let s: c64 = (0..k).map(|i| lu.get(i * n + k).conj() * u[i]).sum();
+        u[k] = (u[k] - s) / lu.get(k * n + k).conj();
+    }
+    for k in (0..n).rev() {
+        let s: c64 = (k + 1..n).map(|i| lu.get(i * n + k).conj() * u[i]).sum();
+        u[k] -= s;
+    }
+    for (k, &p) in perm.iter().enumerate().rev() {
+        u.swap(k, p);
+    }
+    ((0..n).map(|k| v.get(k)).collect(), u)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::Mat;
+    use faer::linalg::solvers::Solve;
+
+    fn check<S: Simd>(simd: S) {
+        let n = 7;
+        let h = |i: usize, j: usize| {
+            let x = ((i * 7919 + j * 104_729) as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            ((x >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let A = Mat::<c64>::from_fn(n, n, |i, j| {
+            if i + j == 0 {
+                c64::new(0.0, 0.0)
+            } else {
+                c64::new(h(i, j), h(j + 11, i))
+            }
+        });
+        let B = Mat::<c64>::from_fn(n, n, |i, j| c64::new(h(i + 3, j), -h(i, j + 5)));
+        let split = |M: &Mat<c64>| {
+            let mut s = Split::zeros(n * n);
+            for k in 0..n * n {
+                s.set(k, M[(k / n, k % n)]);
+            }
+            s
+        };
+        let mut a = split(&A);
+        let mut perm = vec![0; n];
+        lu_in_place(simd, &mut a, n, &mut perm);
+        let lu = A.partial_piv_lu();
+        let X = lu.solve(&B);
+        let mut b = split(&B);
+        lu_solve(simd, &a, n, &perm, &mut b);
+        let scale = X.norm_l2();
+        for k in 0..n * n {
+            assert!((b.get(k) - X[(k / n, k % n)]).norm() < 1e-13 * scale);
+        }
+        let b0: Vec<c64> = (0..n).map(|i| B[(i, 0)]).collect();
+        let (v, u) = solve_both(&a, n, &perm, &b0);
+        let mut w = B.subcols(0, 1).to_owned();
+        lu.solve_adjoint_in_place(w.as_mut());
+        for i in 0..n {
+            assert!((v[i] - X[(i, 0)]).norm() < 1e-13 * scale);
+            assert!((u[i] - w[(i, 0)]).norm() < 1e-13 * w.norm_l2());
+        }
+    }
+
+    /// LU, the solves and the adjoint solve agree with faer's dense
+    /// LU on a random complex matrix (a zero leading entry, so that the
+    /// pivoting matters), scalar and with the running CPU's SIMD.
+    #[test]
+    fn small_lu_matches_faer() {
+        struct Run;
+        impl pulp::WithSimd for Run {
+            type Output = ();
+            #[inline(always)]
+            fn with_simd<S: Simd>(self, simd: S) {
+                check(simd)
+            }
+        }
+        check(pulp::Scalar);
+        pulp::Arch::new().dispatch(Run);
+    }
+}
