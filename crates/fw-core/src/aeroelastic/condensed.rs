@@ -25,6 +25,9 @@
 //!   det T alone, since the characteristic polynomial of the full lattice
 //!   has all n ≈ 10³ lattice roots, and outside their ring (|z| near 1,
 //!   where the branches are) they add ≈ nΔt to its log-derivative;
+//!   converged at a step below [`TOLERANCE`] relative, or one evaluation
+//!   earlier once the steps shrink quadratically and the error they leave
+//!   is below [`FAST_TOLERANCE`] (so the answer is the same to rounding);
 //! - [`Condensed::newton_deflated`]: the same on `det T / Π (λ − λ_j)`, a
 //!   root other than known ones; [`Condensed::neighbour`] uses it;
 //! - [`Condensed::contour_roots`]: every root in a disc, by Beyn's
@@ -65,6 +68,14 @@ use super::structure::{StructuralBlocks, Structure};
 pub(crate) const MAX_ITERATIONS: usize = 30;
 /// Relative step |δλ| / (|λ| + 1 s⁻¹) at which Newton has converged.
 const TOLERANCE: f64 = 1e-11;
+/// Newton has also converged, one evaluation early, when its steps
+/// shrink at least this fast, `|δ_k| ≤ FAST_RATIO |δ_{k−1}|` …
+const FAST_RATIO: f64 = 1e-2;
+/// … and the error left after step k, `|δ_k|³ / |δ_{k−1}|²` (quadratic
+/// convergence, `e_{k+1} = C e_k²` with `C ≈ |δ_k| / |δ_{k−1}|²`), is
+/// below this relative size, a thousandth of [`TOLERANCE`] (the step the
+/// skipped evaluation would take).
+const FAST_TOLERANCE: f64 = 1e-14;
 /// Quadrature points on the circle of [`Condensed::roots_in_disc`].
 pub const DISC_POINTS: usize = 32;
 
@@ -409,6 +420,7 @@ impl<'a> Condensed<'a> {
         let mut lam = guess;
         let one = c64::new(1.0, 0.0);
         let mut w = self.work();
+        let mut last_step = f64::INFINITY;
         for it in 1..=MAX_ITERATIONS {
             let mut dlog = self.log_derivative(lam, &mut w);
             for &l in deflate {
@@ -426,7 +438,12 @@ impl<'a> Condensed<'a> {
             if (lam - guess).norm() > radius {
                 return Ok(None);
             }
-            if d.norm() <= TOLERANCE * (lam.norm() + 1.0) {
+            let (step, scale) = (d.norm(), lam.norm() + 1.0);
+            let quadratic = last_step.is_finite()
+                && step <= FAST_RATIO * last_step
+                && step * (step / last_step).powi(2) <= FAST_TOLERANCE * scale;
+            last_step = step;
+            if step <= TOLERANCE * scale || quadratic {
                 // Conjugates carry no information: keep Im λ ≥ 0, and a
                 // root with z on the positive real axis (to 1e-10) real.
                 let conj = lam.im < 0.0;
@@ -437,9 +454,9 @@ impl<'a> Condensed<'a> {
                 if phase.sin().abs() <= 1e-10 && phase.cos() > 0.0 {
                     lam.im = 0.0;
                 }
-                // The last factorisation is within the Newton tolerance of
-                // the root: one inverse-iteration step there gives the null
-                // vectors (conjugated with the root).
+                // The last factorisation is one Newton step from the root:
+                // one inverse-iteration step there gives the null vectors
+                // (conjugated with the root).
                 if let Some((v, u)) = null_vectors(&w.T, &w.perm, self.n) {
                     let c = |x: Vec<c64>| {
                         if conj {
