@@ -561,7 +561,7 @@ impl<'a> Condensed<'a> {
     /// most [`WINDING_MAX_CHANGE`] relative (a phase increment below 0.26
     /// rad, so none of ±2π is lost).
     pub fn roots_outside_unit_circle(&self, near: &[c64]) -> Result<Option<usize>> {
-        let n = self.Xc.nrows();
+        let n = self.n;
         let dt = self.coupling.dt;
         let mut points: Vec<c64> = Vec::new();
         for l in near {
