@@ -191,6 +191,13 @@ fn fine_eigen() -> &'static SweepResult {
     S.get_or_init(|| sweep(16, 14.0, 19.0, Solver::Fast))
 }
 
+/// The c/10 eigen-sweep over 14–23 m/s, past divergence, shared by the
+/// flutter test and the fast/full divergence consistency test.
+fn coarse_eigen() -> &'static SweepResult {
+    static S: OnceLock<SweepResult> = OnceLock::new();
+    S.get_or_init(|| sweep(10, 14.0, 23.0, Solver::Fast))
+}
+
 fn rel(x: f64, reference: f64) -> f64 {
     (x - reference) / reference
 }
@@ -228,7 +235,7 @@ fn osu_thin_plate_flutter_matches_nastran() {
     );
 
     // Coarse lattice, extended past divergence: convergence trend and U_D.
-    let coarse = sweep(10, 14.0, 23.0, Solver::Fast);
+    let coarse = coarse_eigen();
     let c = coarse
         .flutter
         .iter()
@@ -259,27 +266,79 @@ fn osu_thin_plate_flutter_matches_nastran() {
         "divergence {:.3} m/s vs Nastran {U_D_REF}",
         div.speed
     );
-    // Consistency, not validation: the fast path's divergence (sign of
-    // det T(1), bisection) against the dense full-order sweep on the same
-    // grid around it, 20-23 m/s (equal to 0.01 m/s, with an error estimate
-    // that covers the difference).
+}
+
+/// Consistency, not validation: the fast path's divergence of the c/10
+/// plate (sign of det T(1), bisection, 20–23 m/s) against the dense
+/// full-order pencil of Eq. (20), `z L y = −R y`: `det(L + R) / det L =
+/// Π (1 − z_i)` is negative exactly when an odd number of real roots lies
+/// beyond z = 1, so the full-order divergence lies within h of the fast
+/// one when that sign flips between `U − h` and `U + h`, h = min(0.01 m/s,
+/// error estimate + 0.005 m/s) — and against the 14–23 m/s sweep of the
+/// flutter test.
+#[test]
+#[ignore = "validation tier"]
+fn osu_thin_plate_divergence_fast_matches_full() {
+    let case = plate(10, 18, 6);
     let near = sweep(10, 20.0, 23.0, Solver::Fast)
         .divergence
         .expect("fast divergence in 20-23 m/s");
-    let dfull = sweep(10, 20.0, 23.0, Solver::Full)
+    let h = 0.01f64.min(near.error_estimate + 0.005);
+    let divergent = |u: f64| {
+        let p = pipeline::state_space(&case, u, Scheme::Exact).expect("the plate's pencil");
+        det_sign(&(&p.lhs + &p.rhs)) * det_sign(&p.lhs) < 0.0
+    };
+    eprintln!(
+        "c/10: divergence fast {:.4} m/s (estimate {:.1e}); full-order pencil checked at ±{h:.1e}",
+        near.speed, near.error_estimate
+    );
+    assert!(
+        !divergent(near.speed - h),
+        "full order divergent below {near:?}"
+    );
+    assert!(
+        divergent(near.speed + h),
+        "full order not divergent above {near:?}"
+    );
+    let div = coarse_eigen()
         .divergence
-        .expect("full-order divergence in 20-23 m/s");
+        .clone()
+        .expect("divergence below 23 m/s");
     assert!(
         (near.speed - div.speed).abs() <= 0.01,
         "{near:?} vs {div:?}"
     );
-    let d = (near.speed - dfull.speed).abs();
-    eprintln!(
-        "c/10: divergence fast {:.4} vs full {:.4} m/s (|Δ| {d:.1e}, estimate {:.1e})",
-        near.speed, dfull.speed, near.error_estimate
-    );
-    assert!(d <= 0.01, "{near:?} vs {dfull:?}");
-    assert!(d <= near.error_estimate + 0.005, "{near:?} vs {dfull:?}");
+}
+
+/// The sign of det A (±1; 0 if singular), from its partial-pivoting LU:
+/// the signs of U's diagonal and the parity of the row permutation (the
+/// determinant itself over- or underflows at n ≈ 10³).
+fn det_sign(a: &faer::Mat<f64>) -> f64 {
+    let lu = a.partial_piv_lu();
+    let u = lu.U();
+    let mut sign = 1.0;
+    for i in 0..u.nrows() {
+        let d = u[(i, i)];
+        if d == 0.0 {
+            return 0.0;
+        }
+        sign *= d.signum();
+    }
+    let (forward, _) = lu.P().arrays();
+    let mut seen = vec![false; forward.len()];
+    for start in 0..forward.len() {
+        let mut len = 0;
+        let mut j = start;
+        while !seen[j] {
+            seen[j] = true;
+            j = forward[j];
+            len += 1;
+        }
+        if len % 2 == 0 && len > 0 {
+            sign = -sign;
+        }
+    }
+    sign
 }
 
 /// The first onset of branch 1 (first torsion): (speed, frequency).
