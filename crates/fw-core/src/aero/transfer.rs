@@ -466,12 +466,18 @@ impl LatticeTransfer {
         let R = self.D0.nrows();
         let (rows, stride) = (self.z_rows, self.z_stride);
         let one = c64::new(1.0, 0.0);
+        // The coefficients depend on the strip only through its wake length
+        // N: consecutive strips of one length (a component's) share them.
+        let mut coef_length = None;
         for (s, &(col0, nk)) in self.strips.iter().enumerate() {
-            w.coef.clear();
-            let coef = &mut w.coef;
-            for_each_coefficient(z, nk, self.relaxation, |_, c, cd| {
-                coef.push([c.re, c.im, cd.re, cd.im]);
-            });
+            if coef_length != Some(nk) {
+                w.coef.clear();
+                let coef = &mut w.coef;
+                for_each_coefficient(z, nk, self.relaxation, |_, c, cd| {
+                    coef.push([c.re, c.im, cd.re, cd.im]);
+                });
+                coef_length = Some(nk);
+            }
             pulp::WithSimd::with_simd(
                 StripSums {
                     cols: &self.Z[col0 * stride..(col0 + nk) * stride],

@@ -37,6 +37,9 @@
 //! exceeds [`TrackParams::speed_tolerance`] the point is corrected along
 //! the branch until it does not.
 
+use std::cell::RefCell;
+use std::rc::Rc;
+
 use faer::c64;
 
 use crate::error::{Error, Result};
@@ -178,6 +181,46 @@ impl FastOrder<'_> {
             }
         }
         assign_dense(&self.full()?, speed, air, pred)
+    }
+}
+
+/// The condensed systems ([`FastOrder::condensed`]) of the last
+/// [`Recent::KEEP`] continuation points, each built once: a step solves at
+/// its new point, checks back at its old one and looks for partners and
+/// divergence at the new one (the structural blocks cost a 2R × 2R
+/// factorisation and a matrix exponential each).
+struct Recent<'s, 'a> {
+    solver: &'s FastOrder<'a>,
+    kept: RefCell<Vec<Kept<'s>>>,
+}
+
+/// A kept condensed system and its key (the bits of speed and air fraction).
+type Kept<'s> = ((u64, u64), Rc<Condensed<'s>>);
+
+impl<'s, 'a> Recent<'s, 'a> {
+    /// Continuation points kept.
+    const KEEP: usize = 4;
+
+    fn new(solver: &'s FastOrder<'a>) -> Self {
+        Recent {
+            solver,
+            kept: RefCell::new(Vec::with_capacity(Self::KEEP)),
+        }
+    }
+
+    /// The condensed system at `speed` [m/s], density scaled by `air`.
+    fn at(&self, speed: f64, air: f64) -> Result<Rc<Condensed<'s>>> {
+        let key = (speed.to_bits(), air.to_bits());
+        if let Some((_, c)) = self.kept.borrow().iter().find(|(k, _)| *k == key) {
+            return Ok(Rc::clone(c));
+        }
+        let c = Rc::new(self.solver.condensed(speed, air)?);
+        let mut kept = self.kept.borrow_mut();
+        if kept.len() == Self::KEEP {
+            kept.remove(0);
+        }
+        kept.push((key, Rc::clone(&c)));
+        Ok(c)
     }
 }
 
@@ -548,9 +591,10 @@ pub fn sweep_continued(
         vec: vec0,
     };
     let nb = structural.len();
-    let by_air = |a: f64, g: &[c64]| solver.newton_roots(u0, a, g);
+    let recent = Recent::new(solver);
+    let by_air = |a: f64, g: &[c64]| recent.at(u0, a)?.newton_all(g);
     let dense_air = |a: f64, g: &[c64], w: &[f64], l: bool| solver.assign_near(u0, a, g, w, l);
-    let partner_air = |a: f64, g: c64, f: c64, rad: f64| solver.neighbour(u0, a, g, f, rad);
+    let partner_air = |a: f64, g: c64, f: c64, rad: f64| recent.at(u0, a)?.neighbour(g, f, rad);
     let mut slope = vec![c64::new(0.0, 0.0); nb];
     let n_air = 8;
     for j in 1..=n_air {
@@ -571,9 +615,9 @@ pub fn sweep_continued(
         state = s1;
         slope = sl;
     }
-    let by_speed = |u: f64, g: &[c64]| solver.newton_roots(u, 1.0, g);
+    let by_speed = |u: f64, g: &[c64]| recent.at(u, 1.0)?.newton_all(g);
     let dense_speed = |u: f64, g: &[c64], w: &[f64], l: bool| solver.assign_near(u, 1.0, g, w, l);
-    let partner_speed = |u: f64, g: c64, f: c64, rad: f64| solver.neighbour(u, 1.0, g, f, rad);
+    let partner_speed = |u: f64, g: c64, f: c64, rad: f64| recent.at(u, 1.0)?.neighbour(g, f, rad);
     let mut slope = vec![c64::new(0.0, 0.0); nb];
     let mut history = vec![state.lam.clone()];
     // Divergent: det T(1) < 0, an odd number of real roots beyond z = 1 —
@@ -581,7 +625,7 @@ pub fn sweep_continued(
     // singular there. A complex pair that meets on the real axis beyond
     // z = 1 (an unstable flutter branch turning real) adds two and is not
     // a divergence.
-    let mut first_divergent = if solver.divergent(u0)? { Some(0) } else { None };
+    let mut first_divergent = recent.at(u0, 1.0)?.divergent()?.then_some(0);
     progress(1);
     for k in 1..speeds.len() {
         let (s1, sl) = step(
@@ -600,7 +644,7 @@ pub fn sweep_continued(
         state = s1;
         slope = sl;
         history.push(state.lam.clone());
-        if first_divergent.is_none() && solver.divergent(speeds[k])? {
+        if first_divergent.is_none() && recent.at(speeds[k], 1.0)?.divergent()? {
             first_divergent = Some(k);
         }
         progress(1);
