@@ -103,6 +103,24 @@ pub(crate) fn raxpy<S: Simd>(
     }
 }
 
+/// `y ← y − a x` (complex a and y, real x of one length).
+#[inline(always)]
+pub(crate) fn caxpy_real<S: Simd>(simd: S, yr: &mut [f64], yi: &mut [f64], x: &[f64], a: c64) {
+    let n = yr.len();
+    let (yrh, yrt) = S::as_mut_simd_f64s(yr);
+    let (yih, yit) = S::as_mut_simd_f64s(&mut yi[..n]);
+    let (xh, xt) = S::as_simd_f64s(&x[..n]);
+    let (nar, nai) = (simd.splat_f64s(-a.re), simd.splat_f64s(-a.im));
+    for ((yr, yi), &x) in yrh.iter_mut().zip(yih.iter_mut()).zip(xh) {
+        *yr = simd.mul_add_e_f64s(nar, x, *yr);
+        *yi = simd.mul_add_e_f64s(nai, x, *yi);
+    }
+    for ((yr, yi), &x) in yrt.iter_mut().zip(yit.iter_mut()).zip(xt) {
+        *yr -= a.re * x;
+        *yi -= a.im * x;
+    }
+}
+
 /// `y ← a y` (complex a and y).
 #[inline(always)]
 fn cscale<S: Simd>(simd: S, yr: &mut [f64], yi: &mut [f64], a: c64) {

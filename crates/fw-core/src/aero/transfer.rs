@@ -83,6 +83,8 @@ pub struct LatticeTransfer {
     FJ1: Mat<f64>,
     /// `S X` (n_s × 2R).
     SX: Mat<f64>,
+    /// `S X` row-major (row s, the 2R inputs, at `s · 2R`).
+    SX_rows: Vec<f64>,
     /// `F₊X` (R × 2R).
     PXp: Mat<f64>,
     /// `F₋X` (R × 2R).
@@ -112,6 +114,13 @@ fn stack_columns(a: &Mat<f64>, b: &Mat<f64>, stride: usize) -> Vec<f64> {
         }
     }
     out
+}
+
+/// The entries of `m` row by row.
+fn row_major(m: &Mat<f64>) -> Vec<f64> {
+    (0..m.nrows())
+        .flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)]))
+        .collect()
 }
 
 /// `z_rows` rounded up to a multiple of [`LANE_PAD`].
@@ -376,6 +385,7 @@ impl LatticeTransfer {
             z_rows: ns + R,
             z_stride,
             FJ1,
+            SX_rows: row_major(&SX),
             SX,
             PXp: Fp * &X,
             PXm: Fm * &X,
@@ -415,6 +425,7 @@ impl LatticeTransfer {
             z_rows: ns + R,
             z_stride,
             FJ1: Tt * &self.FJ1,
+            SX_rows: row_major(&(&self.SX * &TT)),
             SX: &self.SX * &TT,
             PXp: Tt * &self.PXp * &TT,
             PXm: Tt * &self.PXm * &TT,
@@ -439,10 +450,10 @@ impl LatticeTransfer {
             out: vec![0.0; 4 * self.z_stride],
             V: Split::zeros(self.z_rows * ns),
             Vd: Split::zeros(self.z_rows * ns),
-            C: Split::zeros(ns * ns),
+            Ct: Split::zeros(ns * ns),
             perm: vec![0; ns],
-            Y: Split::zeros(ns * 2 * R),
-            Yd: Split::zeros(ns * 2 * R),
+            At: Split::zeros(ns * R),
+            Bt: Split::zeros(ns * R),
         }
     }
 
@@ -451,8 +462,8 @@ impl LatticeTransfer {
     /// per ρU, in step units; module doc), with the scratch `w` of
     /// [`LatticeTransfer::work`], in the instruction set `simd`: per strip
     /// the wake sums `[S V; zF₊V + F₋V]` and their z-derivative, then
-    /// `Y = C⁻¹ S X`, `Y' = −C⁻¹ S V' Y` and `H = zF₊X + F₋X − (zF₊V +
-    /// F₋V) Y`.
+    /// with `A = zF₊V + F₋V` and `Ã = A C⁻¹` (a solve with Cᵀ),
+    /// `H = zF₊X + F₋X − Ã S X` and `H′ = F₊X − (A′ − Ã S V′) C⁻¹ S X`.
     #[inline(always)]
     pub(crate) fn transfer_simd<S: pulp::Simd>(
         &self,
@@ -493,37 +504,40 @@ impl LatticeTransfer {
             w.Vd.re[c.clone()].copy_from_slice(&out[2 * stride..2 * stride + rows]);
             w.Vd.im[c].copy_from_slice(&out[3 * stride..3 * stride + rows]);
         }
-        // C = I + S V (row-major), factored; Y = C⁻¹ S X; Y' = −C⁻¹ (S V') Y
-        // (n_s × 2R, row-major: one vector operation per term).
+        // With A = zF₊V + F₋V (R × n_s; entry (i, s) of strip s: (1 − z)
+        // F₊J_1 + Σ c_k W_k, module doc) and Ã = A C⁻¹:
+        //   H − zF₊X − F₋X = −A C⁻¹ S X = −Ã S X,
+        //   its z-derivative −(A′ − Ã S V′) C⁻¹ S X
+        // (C⁻¹′ = −C⁻¹ S V′ C⁻¹). Both products with C⁻¹ are solves with
+        // Cᵀ = I + (S V)ᵀ from the right: n_s × R blocks, row-major, one
+        // vector operation over the R outputs per elimination step.
         let m = 2 * R;
-        for i in 0..ns {
-            for j in 0..ns {
-                w.C.set(i * ns + j, w.V.get(j * rows + i));
-            }
-            w.C.re[i * ns + i] += 1.0;
-            for j in 0..m {
-                w.Y.re[i * m + j] = self.SX[(i, j)];
-            }
-        }
-        w.Y.im.fill(0.0);
-        smallmat::lu_in_place(simd, &mut w.C, ns, &mut w.perm);
-        smallmat::lu_solve(simd, &w.C, ns, &w.perm, &mut w.Y);
-        w.Yd.re.fill(0.0);
-        w.Yd.im.fill(0.0);
-        for i in 0..ns {
-            let r = i * m..(i + 1) * m;
-            let (ydr, ydi) = (&mut w.Yd.re[r.clone()], &mut w.Yd.im[r]);
-            for k in 0..ns {
-                let yk = k * m..(k + 1) * m;
-                let svd = w.Vd.get(k * rows + i);
-                smallmat::caxpy(simd, ydr, ydi, &w.Y.re[yk.clone()], &w.Y.im[yk], svd);
-            }
-        }
-        smallmat::lu_solve(simd, &w.C, ns, &w.perm, &mut w.Yd);
-        // zF₊V + F₋V = (1 − z) F₊J_1 + Σ c_k W_k (module doc) and its
-        // z-derivative Σ c_k' W_k − F₊J_1 (entry (i, s) of strip s);
-        // G = H − D₀ − z D₁ (R × 2R, row-major).
         let omz = one - z;
+        for i in 0..ns {
+            let row = i * ns..(i + 1) * ns;
+            w.Ct.re[row.clone()].copy_from_slice(&w.V.re[i * rows..i * rows + ns]);
+            w.Ct.im[row].copy_from_slice(&w.V.im[i * rows..i * rows + ns]);
+            w.Ct.re[i * ns + i] += 1.0;
+            for r in 0..R {
+                let (f, v) = (self.FJ1[(r, i)], i * rows + ns + r);
+                w.At.set(i * R + r, omz * f + w.V.get(v));
+                w.Bt.set(i * R + r, w.Vd.get(v) - f);
+            }
+        }
+        smallmat::lu_in_place(simd, &mut w.Ct, ns, &mut w.perm);
+        smallmat::lu_solve(simd, &w.Ct, ns, &w.perm, &mut w.At);
+        // B′ᵀ = A′ᵀ − (S V′)ᵀ Ãᵀ: row s less Σ_k (S V′)_{k s} Ãᵀ_k.
+        for s in 0..ns {
+            let b = s * R..(s + 1) * R;
+            let (br, bi) = (&mut w.Bt.re[b.clone()], &mut w.Bt.im[b]);
+            for k in 0..ns {
+                let a = k * R..(k + 1) * R;
+                let svd = w.Vd.get(s * rows + k);
+                smallmat::caxpy(simd, br, bi, &w.At.re[a.clone()], &w.At.im[a], svd);
+            }
+        }
+        smallmat::lu_solve(simd, &w.Ct, ns, &w.perm, &mut w.Bt);
+        // G = H − D₀ − z D₁ and G′ (R × 2R, row-major).
         for i in 0..R {
             let r = i * m..(i + 1) * m;
             let (gr, gi) = (&mut G.re[r.clone()], &mut G.im[r.clone()]);
@@ -538,16 +552,9 @@ impl LatticeTransfer {
                 gdi[j] = 0.0;
             }
             for s in 0..ns {
-                let f = self.FJ1[(i, s)];
-                let v = s * rows + ns + i;
-                let a1 = omz * f + w.V.get(v);
-                let a1d = w.Vd.get(v) - f;
-                let ys = s * m..(s + 1) * m;
-                let (yr, yi) = (&w.Y.re[ys.clone()], &w.Y.im[ys.clone()]);
-                let (ydr, ydi) = (&w.Yd.re[ys.clone()], &w.Yd.im[ys]);
-                smallmat::caxpy(simd, gr, gi, yr, yi, a1);
-                smallmat::caxpy(simd, gdr, gdi, yr, yi, a1d);
-                smallmat::caxpy(simd, gdr, gdi, ydr, ydi, a1);
+                let sx = &self.SX_rows[s * m..(s + 1) * m];
+                smallmat::caxpy_real(simd, gr, gi, sx, w.At.get(s * R + i));
+                smallmat::caxpy_real(simd, gdr, gdi, sx, w.Bt.get(s * R + i));
             }
         }
     }
@@ -588,13 +595,13 @@ pub(crate) struct TransferWork {
     V: Split,
     /// Its z-derivative.
     Vd: Split,
-    /// `C = I + S V` (n_s × n_s, row-major), then its LU factors.
-    C: Split,
+    /// `Cᵀ = I + (S V)ᵀ` (n_s × n_s, row-major), then its LU factors.
+    Ct: Split,
     perm: Vec<usize>,
-    /// `C⁻¹ S X` (n_s × 2R, row-major).
-    Y: Split,
-    /// Its z-derivative.
-    Yd: Split,
+    /// `Aᵀ`, then `Ãᵀ = C⁻ᵀ Aᵀ` (n_s × R, row-major), `A = zF₊V + F₋V`.
+    At: Split,
+    /// `B′ᵀ = A′ᵀ − (S V′)ᵀ Ãᵀ`, then `C⁻ᵀ B′ᵀ` (n_s × R, row-major).
+    Bt: Split,
 }
 
 #[cfg(test)]
