@@ -37,8 +37,9 @@
 //! exceeds [`TrackParams::speed_tolerance`] the point is corrected along
 //! the branch until it does not.
 
-use std::cell::RefCell;
-use std::rc::Rc;
+use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
+
+use rayon::prelude::*;
 
 use faer::c64;
 
@@ -59,12 +60,14 @@ use super::structure::{StructuralBlocks, Structure};
 use super::tracking::{Roots, TrackParams, assign};
 
 /// Newton from a set of guesses at one continuation point (`None` where it failed).
-type Solve<'a> = dyn Fn(&[c64]) -> Result<Vec<Option<BranchRoot>>> + 'a;
+type Solve<'a> = dyn Fn(&[c64]) -> Result<Vec<Option<BranchRoot>>> + Sync + 'a;
 /// The same at a given continuation parameter (speed or air fraction).
-type SolveAt<'a> = dyn Fn(f64, &[c64]) -> Result<Vec<Option<BranchRoot>>> + 'a;
+type SolveAt<'a> = dyn Fn(f64, &[c64]) -> Result<Vec<Option<BranchRoot>>> + Sync + 'a;
 /// The nearest-first assignment at a continuation parameter (see
 /// [`FastOrder::assign_near`]).
-type Assign<'a> = dyn Fn(f64, &[c64], &[f64], bool) -> Result<(Roots, Vec<usize>)> + 'a;
+type Assign<'a> = dyn Fn(f64, &[c64], &[f64], bool) -> Result<(Roots, Vec<usize>)> + Sync + 'a;
+/// A search for another root near a found one (see [`FastOrder::neighbour`]).
+type Partner<'a> = dyn Fn(f64, c64, c64, f64) -> Result<Option<c64>> + Sync + 'a;
 
 /// Smallest MAC between a branch's null vectors at two consecutive
 /// continuation points for the step to count as continuous.
@@ -191,11 +194,11 @@ impl FastOrder<'_> {
 /// factorisation and a matrix exponential each).
 struct Recent<'s, 'a> {
     solver: &'s FastOrder<'a>,
-    kept: RefCell<Vec<Kept<'s>>>,
+    kept: Mutex<Vec<Kept<'s>>>,
 }
 
 /// A kept condensed system and its key (the bits of speed and air fraction).
-type Kept<'s> = ((u64, u64), Rc<Condensed<'s>>);
+type Kept<'s> = ((u64, u64), Arc<Condensed<'s>>);
 
 impl<'s, 'a> Recent<'s, 'a> {
     /// Continuation points kept.
@@ -204,22 +207,28 @@ impl<'s, 'a> Recent<'s, 'a> {
     fn new(solver: &'s FastOrder<'a>) -> Self {
         Recent {
             solver,
-            kept: RefCell::new(Vec::with_capacity(Self::KEEP)),
+            kept: Mutex::new(Vec::with_capacity(Self::KEEP)),
         }
     }
 
+    /// The kept systems (a panic elsewhere cannot leave them inconsistent:
+    /// each entry is pushed whole).
+    fn kept(&self) -> MutexGuard<'_, Vec<Kept<'s>>> {
+        self.kept.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
     /// The condensed system at `speed` [m/s], density scaled by `air`.
-    fn at(&self, speed: f64, air: f64) -> Result<Rc<Condensed<'s>>> {
+    fn at(&self, speed: f64, air: f64) -> Result<Arc<Condensed<'s>>> {
         let key = (speed.to_bits(), air.to_bits());
-        if let Some((_, c)) = self.kept.borrow().iter().find(|(k, _)| *k == key) {
-            return Ok(Rc::clone(c));
+        if let Some((_, c)) = self.kept().iter().find(|(k, _)| *k == key) {
+            return Ok(Arc::clone(c));
         }
-        let c = Rc::new(self.solver.condensed(speed, air)?);
-        let mut kept = self.kept.borrow_mut();
+        let c = Arc::new(self.solver.condensed(speed, air)?);
+        let mut kept = self.kept();
         if kept.len() == Self::KEEP {
             kept.remove(0);
         }
-        kept.push((key, Rc::clone(&c)));
+        kept.push((key, Arc::clone(&c)));
         Ok(c)
     }
 }
@@ -252,7 +261,7 @@ fn accept(
     old: &State,
     sol: &[Option<BranchRoot>],
     p: &TrackParams,
-    partner: &dyn Fn(usize, c64, f64) -> Result<Option<c64>>,
+    partner: &(dyn Fn(usize, c64, f64) -> Result<Option<c64>> + Sync),
     back: &Solve<'_>,
     along_speed: bool,
 ) -> Result<Option<State>> {
@@ -269,6 +278,7 @@ fn accept(
         lam.push(r.lambda);
         vec.push(r.right.clone());
     }
+    let mut damped = Vec::new();
     for b in 0..lam.len() {
         let d1 = (lam[b] - pred[b]).norm();
         for (o, l) in lam.iter().enumerate() {
@@ -280,29 +290,43 @@ fn accept(
             }
         }
         if near_real(lam[b]) || near_real(old.lam[b]) {
-            // Back from the new root: from itself, or — for a real root that
-            // stayed real in a speed step — by the same predictor reversed,
-            // `λ₁ − (prediction − λ₀)`: the lattice's real lag roots all move
-            // with U (λ = ln z / Δt, Δt = Δx/U), so a real branch among them
-            // passes its neighbours' old positions within one step.
-            let real = along_speed && lam[b].im == 0.0 && old.lam[b].im == 0.0;
-            let guess = if real {
-                lam[b] - (pred[b] - old.lam[b])
-            } else {
-                lam[b]
-            };
-            let home = back(&[guess])?.pop().flatten();
-            if !home.is_some_and(|h| (h.lambda - old.lam[b]).norm() <= 1e-6 * scale[b]) {
-                return Ok(None);
+            damped.push(b);
+        }
+    }
+    // Tests (5) and the partner search of the heavily damped roots, in
+    // parallel over the branches; the first failure in branch order
+    // decides, as in a loop.
+    let home_and_alone = |b: usize| -> Result<bool> {
+        let d1 = (lam[b] - pred[b]).norm();
+        // Back from the new root: from itself, or — for a real root that
+        // stayed real in a speed step — by the same predictor reversed,
+        // `λ₁ − (prediction − λ₀)`: the lattice's real lag roots all move
+        // with U (λ = ln z / Δt, Δt = Δx/U), so a real branch among them
+        // passes its neighbours' old positions within one step.
+        let real = along_speed && lam[b].im == 0.0 && old.lam[b].im == 0.0;
+        let guess = if real {
+            lam[b] - (pred[b] - old.lam[b])
+        } else {
+            lam[b]
+        };
+        let home = back(&[guess])?.pop().flatten();
+        if !home.is_some_and(|h| (h.lambda - old.lam[b]).norm() <= 1e-6 * scale[b]) {
+            return Ok(false);
+        }
+        if let Some(l2) = partner(b, lam[b], 2.0 * p.ambiguity * d1 + 1e-9 * scale[b])?
+            .filter(|l2| (l2 - lam[b]).norm() > 1e-8 * scale[b])
+        {
+            let d2 = (l2 - pred[b]).norm().min((l2.conj() - pred[b]).norm());
+            if d2 < p.ambiguity * d1 {
+                return Ok(false);
             }
-            if let Some(l2) = partner(b, lam[b], 2.0 * p.ambiguity * d1 + 1e-9 * scale[b])?
-                .filter(|l2| (l2 - lam[b]).norm() > 1e-8 * scale[b])
-            {
-                let d2 = (l2 - pred[b]).norm().min((l2.conj() - pred[b]).norm());
-                if d2 < p.ambiguity * d1 {
-                    return Ok(None);
-                }
-            }
+        }
+        Ok(true)
+    };
+    let checks: Vec<Result<bool>> = damped.par_iter().map(|&b| home_and_alone(b)).collect();
+    for c in checks {
+        if !c? {
+            return Ok(None);
         }
     }
     Ok(Some(State { lam, vec }))
@@ -315,7 +339,7 @@ fn accept(
 fn step(
     solve: &SolveAt<'_>,
     dense: &Assign<'_>,
-    partner: &dyn Fn(f64, c64, c64, f64) -> Result<Option<c64>>,
+    partner: &Partner<'_>,
     t0: f64,
     old: &State,
     slope: &[c64],
@@ -628,23 +652,38 @@ pub fn sweep_continued(
     let mut first_divergent = recent.at(u0, 1.0)?.divergent()?.then_some(0);
     progress(1);
     for k in 1..speeds.len() {
-        let (s1, sl) = step(
-            &by_speed,
-            &dense_speed,
-            &partner_speed,
-            speeds[k - 1],
-            &state,
-            &slope,
-            speeds[k],
-            params,
-            true,
-            0,
-            &mut evals,
-        )?;
+        // The divergence test at the new speed beside the step (both on its
+        // condensed system, built first).
+        let here = recent.at(speeds[k], 1.0)?;
+        let (stepped, divergent) = rayon::join(
+            || {
+                step(
+                    &by_speed,
+                    &dense_speed,
+                    &partner_speed,
+                    speeds[k - 1],
+                    &state,
+                    &slope,
+                    speeds[k],
+                    params,
+                    true,
+                    0,
+                    &mut evals,
+                )
+            },
+            || {
+                if first_divergent.is_none() {
+                    here.divergent()
+                } else {
+                    Ok(false)
+                }
+            },
+        );
+        let (s1, sl) = stepped?;
         state = s1;
         slope = sl;
         history.push(state.lam.clone());
-        if first_divergent.is_none() && recent.at(speeds[k], 1.0)?.divergent()? {
+        if divergent? {
             first_divergent = Some(k);
         }
         progress(1);
