@@ -520,11 +520,42 @@ impl<'a> Condensed<'a> {
     /// `|δz| = 1 / |tr(T(1)⁻¹ T'(1))|` (`d ln det T/dz = tr(T⁻¹T')`, the
     /// pole of the nearest root dominating within |δz| ≪ 1).
     pub fn divergent(&self) -> Result<bool> {
-        let one = c64::new(1.0, 0.0);
-        let (T, Td) = self.t_and_derivative(one);
-        let Tr = Mat::<f64>::from_fn(T.nrows(), T.ncols(), |i, j| T[(i, j)].re);
-        let d = Tr.determinant();
-        if !d.is_finite() {
+        /// T(1) factored in the workspace: whether its determinant is
+        /// positive (T(1) is real: the product of U's diagonal and the
+        /// pivots' parity), finite, and `tr(T(1)⁻¹ T'(1))` when positive.
+        struct AtOne<'c, 'a, 'w>(&'c Condensed<'a>, &'w mut NewtonWork);
+        impl pulp::WithSimd for AtOne<'_, '_, '_> {
+            type Output = (bool, bool, c64);
+            #[inline(always)]
+            fn with_simd<S: pulp::Simd>(self, simd: S) -> (bool, bool, c64) {
+                let AtOne(sys, w) = self;
+                let n = sys.n;
+                sys.t_into(simd, c64::new(1.0, 0.0), w);
+                smallmat::lu_in_place(simd, &mut w.T, n, &mut w.perm);
+                let zero = c64::new(0.0, 0.0);
+                let mut negative = false;
+                for (k, &p) in w.perm.iter().enumerate() {
+                    let u = w.T.re[k * n + k];
+                    if u == 0.0 {
+                        // det T(1) = 0 (the later factors are not finite).
+                        return (false, true, zero);
+                    }
+                    if !u.is_finite() {
+                        return (false, false, zero);
+                    }
+                    negative ^= (u < 0.0) ^ (p != k);
+                }
+                if negative {
+                    return (false, true, zero);
+                }
+                smallmat::lu_solve(simd, &w.T, n, &w.perm, &mut w.Td);
+                let tr = (0..n).map(|i| w.Td.get(i * n + i)).sum();
+                (true, true, tr)
+            }
+        }
+        let mut w = self.work();
+        let (positive, finite, tr) = pulp::Arch::new().dispatch(AtOne(self, &mut w));
+        if !finite {
             return Err(Error::Numerical {
                 what: format!(
                     "non-finite det T(1) at {} m/s (a lattice pole at z = 1?)",
@@ -532,10 +563,13 @@ impl<'a> Condensed<'a> {
                 ),
             });
         }
-        if d <= 0.0 {
+        if !positive {
             return Ok(true);
         }
-        Ok(static_root_at_one(&T, &Td))
+        // A root within STATIC_ROOT_TOLERANCE of z = 1: Newton's step
+        // 1 / tr(T(1)⁻¹ T'(1)) (non-finite for an exactly singular T(1)).
+        let step = 1.0 / tr.norm();
+        Ok(!step.is_finite() || step <= STATIC_ROOT_TOLERANCE)
     }
 
     /// The number of roots of the coupled map (Eq. 20, lattice and
@@ -638,16 +672,6 @@ pub const WINDING_MAX_EVALUATIONS: usize = 4000;
 /// |z − 1| ≈ 1e-14 of either sign), and far below any speed resolution
 /// (λ = (z − 1)/Δt).
 pub const STATIC_ROOT_TOLERANCE: f64 = 1e-11;
-
-/// Whether T has a root within [`STATIC_ROOT_TOLERANCE`] of z = 1, from
-/// T(1) and T'(1): Newton's step `1 / tr(T(1)⁻¹ T'(1))` (non-finite for an
-/// exactly singular T(1)).
-fn static_root_at_one(T: &Mat<c64>, Td: &Mat<c64>) -> bool {
-    let Y = T.partial_piv_lu().solve(Td);
-    let tr: c64 = (0..Y.nrows()).map(|i| Y[(i, i)]).sum();
-    let step = 1.0 / tr.norm();
-    !step.is_finite() || step <= STATIC_ROOT_TOLERANCE
-}
 
 /// Right and left null vectors (unit norm) of a nearly singular T from its
 /// LU factors `lu`, `perm` ([`smallmat::lu_in_place`]): one
