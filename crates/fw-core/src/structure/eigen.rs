@@ -19,7 +19,7 @@
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
-use faer::{Mat, MatMut, Side};
+use faer::{Mat, MatMut, MatRef, Side};
 
 use crate::error::{Error, Result};
 
@@ -197,6 +197,25 @@ fn norm(a: &[f64]) -> f64 {
 
 fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
     y.iter_mut().zip(x).for_each(|(v, a)| *v += alpha * a);
+}
+
+/// Ritz vectors `y_k = Σ_i U[i,k] q_i` of the basis `q_i` for the columns
+/// `ks` of U, each accumulated in basis order (`y_k ← y_k + U[i,k] q_i`,
+/// i = 0, 1, …, from zero), in row blocks so that a block of every `q_i`
+/// is read once for all k.
+fn ritz_vectors(basis: &[Vec<f64>], U: MatRef<'_, f64>, ks: &[usize]) -> Vec<Vec<f64>> {
+    const ROWS: usize = 256;
+    let n = basis.first().map_or(0, Vec::len);
+    let mut Y = vec![vec![0.0; n]; ks.len()];
+    for start in (0..n).step_by(ROWS) {
+        let rows = start..(start + ROWS).min(n);
+        for (i, q) in basis.iter().enumerate() {
+            for (y, &k) in Y.iter_mut().zip(ks) {
+                axpy(U[(i, k)], &q[rows.clone()], &mut y[rows.clone()]);
+            }
+        }
+    }
+    Y
 }
 
 /// xorshift64* uniform in (−1, 1): a reproducible random start block.
@@ -427,27 +446,37 @@ pub fn lowest_eigenpairs(
         // θ ascending → take from the top (largest θ = smallest λ).
         let order: Vec<usize> = (0..m).rev().filter(|&k| S[k] > 0.0).collect();
         let n_ritz = order.len().min(n_wanted);
-        let ritz = |k: usize, basis: &[Vec<f64>]| -> Vec<f64> {
-            let mut y = vec![0.0; n];
-            for (i, q) in basis.iter().enumerate() {
-                axpy(U[(i, k)], q, &mut y);
-            }
-            y
-        };
         let mut lambda = Vec::with_capacity(n_ritz);
         let mut vectors = Vec::with_capacity(n_ritz);
         let mut residuals = Vec::with_capacity(n_ritz);
         let mut all_converged = n_ritz == n_wanted;
-        for &k in order.iter().take(n_ritz) {
-            let lam = sigma + 1.0 / S[k];
-            let y = ritz(k, &Q);
-            let rel = relative_residual(K, M, lam, &y, &mut Kx, &mut Mx);
-            if rel.is_nan() || rel > params.tolerance {
-                all_converged = false;
+        let converged = |rel: f64| !(rel.is_nan() || rel > params.tolerance);
+        // A step that neither restarts (basis full) nor meets an exhausted
+        // basis can only stop the iteration, and only if every wanted pair
+        // has converged (here m ≥ n_wanted + b: the early expansion above
+        // did not apply): the pairs are formed in order up to the first
+        // unconverged one, which decides that the Krylov step continues and
+        // leaves the rest unused. Otherwise all wanted pairs are needed.
+        if exhausted || m + b > max_vectors {
+            vectors = ritz_vectors(&Q, U, &order[..n_ritz]);
+            for (&k, y) in order.iter().zip(&vectors) {
+                let rel = relative_residual(K, M, sigma + 1.0 / S[k], y, &mut Kx, &mut Mx);
+                all_converged &= converged(rel);
+                lambda.push(sigma + 1.0 / S[k]);
+                residuals.push(rel);
             }
-            lambda.push(lam);
-            vectors.push(y);
-            residuals.push(rel);
+        } else if all_converged {
+            for &k in &order[..n_ritz] {
+                let y = ritz_vectors(&Q, U, &[k]).swap_remove(0);
+                let rel = relative_residual(K, M, sigma + 1.0 / S[k], &y, &mut Kx, &mut Mx);
+                lambda.push(sigma + 1.0 / S[k]);
+                vectors.push(y);
+                residuals.push(rel);
+                if !converged(rel) {
+                    all_converged = false;
+                    break;
+                }
+            }
         }
         // Converged, with at least one block beyond the wanted modes so that a
         // missing (multiple) eigenvalue has had its chance to appear.
@@ -504,9 +533,12 @@ pub fn lowest_eigenpairs(
                 .min(max_vectors.saturating_sub(b))
                 .max(1);
             let kept: Vec<usize> = order.iter().take(keep).cloned().collect();
-            let newQ: Vec<Vec<f64>> = kept.iter().map(|&k| ritz(k, &Q)).collect();
-            let newMQ: Vec<Vec<f64>> = kept.iter().map(|&k| ritz(k, &MQ)).collect();
-            let newW: Vec<Vec<f64>> = kept.iter().map(|&k| ritz(k, &W)).collect();
+            // The first kept Ritz vectors are the wanted ones just formed.
+            let mut newQ = vectors;
+            newQ.truncate(keep);
+            newQ.extend(ritz_vectors(&Q, U, &kept[newQ.len()..]));
+            let newMQ = ritz_vectors(&MQ, U, &kept);
+            let newW = ritz_vectors(&W, U, &kept);
             // Next block: the Krylov continuation, Op applied to the newest
             // block, M-orthogonalised against the whole old basis (which
             // contains the kept Ritz vectors). This is the block residual
