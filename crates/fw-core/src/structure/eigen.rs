@@ -16,10 +16,12 @@
 //! A block size b > 1 finds eigenvalues of multiplicity up to b (symmetric
 //! plates have double modes).
 
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{
+    LltRef, SymbolicCholesky, SymbolicCholeskyRaw, factorize_symbolic_cholesky,
+};
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
-use faer::{Mat, MatMut, MatRef, Side};
+use faer::{Conj, Mat, MatMut, MatRef, Side};
 
 use crate::error::{Error, Result};
 
@@ -92,6 +94,54 @@ pub fn spmv(A: SparseColMatRef<'_, usize, f64>, x: &[f64], y: &mut [f64]) {
             .map(|(&i, &a)| a * x[i])
             .sum();
     }
+}
+
+/// `Kx = K x` and `Mx = M x` for symmetric sparse K, M stored in full and
+/// of one size, in one pass over the shared pattern where K and M have the
+/// same (`shared`, as the assembled plate matrices do), else by two
+/// [`spmv`]; each sum is accumulated as in [`spmv`] (same terms, same
+/// order), so both ways give the same bits.
+fn spmv_pair(
+    K: SparseColMatRef<'_, usize, f64>,
+    M: SparseColMatRef<'_, usize, f64>,
+    shared: bool,
+    x: &[f64],
+    Kx: &mut [f64],
+    Mx: &mut [f64],
+) {
+    if !shared {
+        spmv(K, x, Kx);
+        spmv(M, x, Mx);
+        return;
+    }
+    let sym = K.symbolic();
+    for (j, (kj, mj)) in Kx.iter_mut().zip(Mx.iter_mut()).enumerate().take(K.ncols()) {
+        // −0.0: the start of `Iterator::sum` for floats.
+        let (mut sk, mut sm) = (-0.0, -0.0);
+        for ((&i, &k), &m) in sym
+            .row_idx_of_col_raw(j)
+            .iter()
+            .zip(K.val_of_col(j))
+            .zip(M.val_of_col(j))
+        {
+            sk += k * x[i];
+            sm += m * x[i];
+        }
+        *kj = sk;
+        *mj = sm;
+    }
+}
+
+/// Whether K and M have one sparsity pattern (column pointers and row
+/// indices, sorted, no per-column counts).
+fn same_pattern(K: SparseColMatRef<'_, usize, f64>, M: SparseColMatRef<'_, usize, f64>) -> bool {
+    let (k, m) = (K.symbolic(), M.symbolic());
+    k.nrows() == m.nrows()
+        && k.ncols() == m.ncols()
+        && k.col_nnz().is_none()
+        && m.col_nnz().is_none()
+        && k.col_ptr() == m.col_ptr()
+        && k.row_idx() == m.row_idx()
 }
 
 /// The lower triangle (i ≥ j) of `K + s M` for sparse K, M of one size,
@@ -180,8 +230,20 @@ pub(crate) fn relative_residual(
     Kx: &mut [f64],
     Mx: &mut [f64],
 ) -> f64 {
-    spmv(K, v, Kx);
-    spmv(M, v, Mx);
+    residual_of(K, M, same_pattern(K, M), lam, v, Kx, Mx)
+}
+
+/// [`relative_residual`] with [`same_pattern`] of K and M given.
+fn residual_of(
+    K: SparseColMatRef<'_, usize, f64>,
+    M: SparseColMatRef<'_, usize, f64>,
+    shared: bool,
+    lam: f64,
+    v: &[f64],
+    Kx: &mut [f64],
+    Mx: &mut [f64],
+) -> f64 {
+    spmv_pair(K, M, shared, v, Kx, Mx);
     let r: f64 = Kx
         .iter()
         .zip(Mx.iter())
@@ -232,12 +294,49 @@ impl Rng {
 
 /// The factored shift-invert operator and its pencil.
 struct ShiftInvert {
-    llt: Llt<usize, f64>,
+    /// Sparse Cholesky factor `L Lᵀ` of `A = K − σM` (fill-reducing ordering):
+    /// symbolic part and values.
+    symbolic: SymbolicCholesky<usize>,
+    values: Vec<f64>,
     /// M-orthonormal vectors to project out, with M times each.
     deflate: Vec<(Vec<f64>, Vec<f64>)>,
 }
 
 impl ShiftInvert {
+    /// Factor the lower triangle `A` of `K − σM` (faer's sparse Cholesky
+    /// with its default ordering and parameters).
+    fn factor(A: SparseColMatRef<'_, usize, f64>) -> std::result::Result<Self, String> {
+        let symbolic = factorize_symbolic_cholesky(
+            A.symbolic(),
+            Side::Lower,
+            Default::default(),
+            Default::default(),
+        )
+        .map_err(|e| format!("{e:?}"))?;
+        let mut values = vec![0.0; symbolic.len_val()];
+        let par = faer::get_global_parallelism();
+        let mut scratch = MemBuffer::try_new(
+            symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()),
+        )
+        .map_err(|e| format!("{e:?}"))?;
+        symbolic
+            .factorize_numeric_llt::<f64>(
+                &mut values,
+                A,
+                Side::Lower,
+                Default::default(),
+                par,
+                MemStack::new(&mut scratch),
+                Default::default(),
+            )
+            .map_err(|e| format!("{e:?}"))?;
+        Ok(ShiftInvert {
+            symbolic,
+            values,
+            deflate: Vec::new(),
+        })
+    }
+
     /// Remove the deflated directions: x ← x − Σ r (rᵀ M x).
     fn project(&self, x: &mut [f64]) {
         for _ in 0..2 {
@@ -248,14 +347,44 @@ impl ShiftInvert {
         }
     }
 
-    /// w = Op q = (K − σM)⁻¹ M q, projected; `Mq` given.
-    fn apply(&self, Mq: &[f64]) -> Vec<f64> {
-        let mut w = Mq.to_vec();
-        let n = w.len();
-        self.llt
-            .solve_in_place(MatMut::from_column_major_slice_mut(&mut w, n, 1));
-        self.project(&mut w);
-        w
+    /// `A⁻¹` applied in place to the columns of the column-major `n × k`
+    /// matrix `x`.
+    fn solve(&self, x: &mut [f64]) {
+        let n = self.symbolic.nrows();
+        let k = x.len() / n.max(1);
+        let par = faer::get_global_parallelism();
+        let mut scratch = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(k, par));
+        LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(x, n, k),
+            par,
+            MemStack::new(&mut scratch),
+        );
+    }
+
+    /// `w = Op q = (K − σM)⁻¹ M q`, projected, for each given `M q`.
+    ///
+    /// The simplicial factor solves several right-hand sides in one pass
+    /// over L with the operations of the one-column solve, column by
+    /// column (faer's sparse triangular solves), so the columns are those
+    /// of separate solves; the supernodal one runs dense kernels whose
+    /// rounding may depend on the column count and solves them one by one.
+    fn apply(&self, Mq: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let n = self.symbolic.nrows();
+        let mut W: Vec<Vec<f64>> = Vec::with_capacity(Mq.len());
+        if matches!(self.symbolic.raw(), SymbolicCholeskyRaw::Simplicial(_)) {
+            let mut x: Vec<f64> = Mq.iter().flatten().copied().collect();
+            self.solve(&mut x);
+            W.extend(x.chunks_exact(n).map(<[f64]>::to_vec));
+        } else {
+            for mq in Mq {
+                let mut w = mq.clone();
+                self.solve(&mut w);
+                W.push(w);
+            }
+        }
+        W.iter_mut().for_each(|w| self.project(w));
+        W
     }
 }
 
@@ -333,15 +462,13 @@ pub fn lowest_eigenpairs(
     }
     .min(n_avail);
 
+    let shared = same_pattern(K, M);
     // A = K − σ M, lower triangle, factored.
     let A = shifted_lower(K, M, -sigma);
     let singular = |e: String| Error::Singular {
         what: format!("Cholesky of K − σM (σ = {sigma:e}): {e}"),
     };
-    let symbolic =
-        SymbolicLlt::try_new(A.symbolic(), Side::Lower).map_err(|e| singular(format!("{e:?}")))?;
-    let llt = Llt::try_new_with_symbolic(symbolic, A.as_ref(), Side::Lower)
-        .map_err(|e| singular(format!("{e:?}")))?;
+    let mut op = ShiftInvert::factor(A.as_ref()).map_err(singular)?;
 
     let mut deflation = Vec::with_capacity(deflate.len());
     for r in deflate {
@@ -349,10 +476,7 @@ pub fn lowest_eigenpairs(
         spmv(M, r, &mut Mr);
         deflation.push((r.clone(), Mr));
     }
-    let op = ShiftInvert {
-        llt,
-        deflate: deflation,
-    };
+    op.deflate = deflation;
 
     let mut rng = Rng(params.seed ^ 0x9E37_79B9_7F4A_7C15 | 1);
     let mut Q: Vec<Vec<f64>> = Vec::with_capacity(max_vectors);
@@ -396,11 +520,9 @@ pub fn lowest_eigenpairs(
                 if n1 > 1e-8 * n0 && n1 > 0.0 && n1.is_finite() {
                     p.iter_mut().for_each(|v| *v /= n1);
                     Mx.iter_mut().for_each(|v| *v /= n1);
-                    let w = op.apply(&Mx);
                     applications += 1;
                     Q.push(p);
                     MQ.push(Mx.clone());
-                    W.push(w);
                     added += 1;
                     break;
                 }
@@ -411,6 +533,10 @@ pub fn lowest_eigenpairs(
                 p = (0..n).map(|_| rng.next()).collect();
             }
         }
+
+        // Op applied to the new block at once (the orthogonalisation above
+        // uses Q and MQ only).
+        W.extend(op.apply(&MQ[MQ.len() - added..]));
 
         // --- Rayleigh–Ritz on span(Q) ---
         let m = Q.len();
@@ -460,7 +586,7 @@ pub fn lowest_eigenpairs(
         if exhausted || m + b > max_vectors {
             vectors = ritz_vectors(&Q, U, &order[..n_ritz]);
             for (&k, y) in order.iter().zip(&vectors) {
-                let rel = relative_residual(K, M, sigma + 1.0 / S[k], y, &mut Kx, &mut Mx);
+                let rel = residual_of(K, M, shared, sigma + 1.0 / S[k], y, &mut Kx, &mut Mx);
                 all_converged &= converged(rel);
                 lambda.push(sigma + 1.0 / S[k]);
                 residuals.push(rel);
@@ -468,7 +594,7 @@ pub fn lowest_eigenpairs(
         } else if all_converged {
             for &k in &order[..n_ritz] {
                 let y = ritz_vectors(&Q, U, &[k]).swap_remove(0);
-                let rel = relative_residual(K, M, sigma + 1.0 / S[k], &y, &mut Kx, &mut Mx);
+                let rel = residual_of(K, M, shared, sigma + 1.0 / S[k], &y, &mut Kx, &mut Mx);
                 lambda.push(sigma + 1.0 / S[k]);
                 vectors.push(y);
                 residuals.push(rel);
