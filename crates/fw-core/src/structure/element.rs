@@ -169,12 +169,13 @@ pub fn dkq_stiffness(xy: &Quad, D: f64, nu: f64) -> ElementMatrix {
             let mut DB = [[0.0; NDOF]; 3];
             for r in 0..3 {
                 for a in 0..NDOF {
-                    DB[r][a] = (0..3).map(|s| Db[r][s] * B[s][a]).sum();
+                    // (t₀ + t₁) + t₂: the sum in index order.
+                    DB[r][a] = Db[r][0] * B[0][a] + Db[r][1] * B[1][a] + Db[r][2] * B[2][a];
                 }
             }
             for a in 0..NDOF {
                 for b in a..NDOF {
-                    let v: f64 = (0..3).map(|r| B[r][a] * DB[r][b]).sum();
+                    let v = B[0][a] * DB[0][b] + B[1][a] * DB[1][b] + B[2][a] * DB[2][b];
                     K[a][b] += w * v;
                 }
             }
