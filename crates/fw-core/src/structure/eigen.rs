@@ -83,16 +83,40 @@ pub struct EigenSolution {
 
 /// y = A x for a symmetric sparse matrix stored in full (both triangles,
 /// as K and M are): `y_j = Σ_i A_ij x_i`, one gather over column j each
-/// (no scattered writes).
+/// (no scattered writes), summed in storage order from −0.0 (as
+/// `Iterator::sum`). Two columns are summed side by side (two independent
+/// chains of additions, the same terms in the same order per column).
 pub fn spmv(A: SparseColMatRef<'_, usize, f64>, x: &[f64], y: &mut [f64]) {
     let sym = A.symbolic();
-    for (j, yj) in y.iter_mut().enumerate().take(A.ncols()) {
-        *yj = sym
-            .row_idx_of_col_raw(j)
+    let col = |j: usize| (sym.row_idx_of_col_raw(j), A.val_of_col(j));
+    let n = A.ncols().min(y.len());
+    let mut pairs = y[..n].chunks_exact_mut(2);
+    for (jp, yp) in pairs.by_ref().enumerate() {
+        let ((r0, v0), (r1, v1)) = (col(2 * jp), col(2 * jp + 1));
+        let len = r0.len().min(r1.len());
+        let (mut s0, mut s1) = (-0.0, -0.0);
+        for (((&i0, &a0), &i1), &a1) in r0[..len]
             .iter()
-            .zip(A.val_of_col(j))
-            .map(|(&i, &a)| a * x[i])
-            .sum();
+            .zip(&v0[..len])
+            .zip(&r1[..len])
+            .zip(&v1[..len])
+        {
+            s0 += a0 * x[i0];
+            s1 += a1 * x[i1];
+        }
+        let rest = |s: f64, r: &[usize], v: &[f64]| {
+            r[len..]
+                .iter()
+                .zip(&v[len..])
+                .fold(s, |s, (&i, &a)| s + a * x[i])
+        };
+        yp[0] = rest(s0, r0, v0);
+        yp[1] = rest(s1, r1, v1);
+    }
+    let done = n - pairs.into_remainder().len();
+    for (j, yj) in y.iter_mut().enumerate().take(n).skip(done) {
+        let (r, v) = col(j);
+        *yj = r.iter().zip(v).map(|(&i, &a)| a * x[i]).sum();
     }
 }
 
@@ -116,7 +140,6 @@ fn spmv_pair(
     }
     let sym = K.symbolic();
     for (j, (kj, mj)) in Kx.iter_mut().zip(Mx.iter_mut()).enumerate().take(K.ncols()) {
-        // −0.0: the start of `Iterator::sum` for floats.
         let (mut sk, mut sm) = (-0.0, -0.0);
         for ((&i, &k), &m) in sym
             .row_idx_of_col_raw(j)
@@ -187,6 +210,39 @@ fn shifted_lower(
         SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx),
         val,
     )
+}
+
+/// `max(‖M‖₁, ‖M‖∞)` (largest column and row sums of |M_ij|), which bounds
+/// `|x|ᵀ |M| |x| ≤ ‖ |M| ‖₂ ‖x‖₂² ≤ max(‖M‖₁, ‖M‖∞) ‖x‖₂²`.
+fn abs_norm_bound(M: SparseColMatRef<'_, usize, f64>) -> f64 {
+    let sym = M.symbolic();
+    let mut rows = vec![0.0f64; M.nrows()];
+    let mut worst = 0.0f64;
+    for j in 0..M.ncols() {
+        let mut col = 0.0;
+        for (&i, &v) in sym.row_idx_of_col_raw(j).iter().zip(M.val_of_col(j)) {
+            col += v.abs();
+            rows[i] += v.abs();
+        }
+        worst = worst.max(col);
+    }
+    rows.into_iter().fold(worst, f64::max)
+}
+
+/// An upper bound of the computed M-norm `√max(xᵀ (M x), 0)` of x, by
+/// [`spmv`] and [`dot`] (any summation order), from `r` =
+/// [`abs_norm_bound`] of M: `√(2 r xᵀx)`. The computed `xᵀ(Mx)` is at most
+/// `(1 + γ)·|x|ᵀ|M||x|`, γ ≈ (n + nnz per column)·ε ≪ 1, and the factor 2
+/// covers that and the rounding of `r` and `xᵀx`. NaN (no bound) when
+/// `xᵀx` is not a normal number well above the underflow range, where the
+/// rounding bound does not hold.
+fn mass_norm_bound(r: f64, x: &[f64]) -> f64 {
+    let xx = dot(x, x);
+    if xx.is_finite() && xx > 1e-250 {
+        (2.0 * r * xx).sqrt()
+    } else {
+        f64::NAN
+    }
 }
 
 /// `aᵀb` with four vector accumulators, vectorised with the instruction set
@@ -470,6 +526,7 @@ pub fn lowest_eigenpairs(
     };
     let mut op = ShiftInvert::factor(A.as_ref()).map_err(singular)?;
 
+    let m_bound = abs_norm_bound(M);
     let mut deflation = Vec::with_capacity(deflate.len());
     for r in deflate {
         let mut Mr = vec![0.0; n];
@@ -496,6 +553,9 @@ pub fn lowest_eigenpairs(
     let mut h_done = 0usize;
     // Worst wanted residual at each restart (stall detection).
     let mut worst_history: Vec<f64> = Vec::new();
+    // Index (in `order`) of the first unconverged wanted Ritz pair of the
+    // last Rayleigh–Ritz step that had one.
+    let mut suspect = 0usize;
 
     loop {
         // --- expand the basis with the candidate block P ---
@@ -506,8 +566,11 @@ pub fn lowest_eigenpairs(
             }
             for attempt in 0..3 {
                 op.project(&mut p);
-                spmv(M, &p, &mut Mx);
-                let n0 = dot(&p, &Mx).max(0.0).sqrt();
+                // ‖p‖_M before the orthogonalisation, n0, enters only the
+                // dependence test below, which a bound n0 ≤ n0_bound decides
+                // unless n1 ≤ 1e-8 n0_bound; then n0 itself is formed.
+                let p0 = p.clone();
+                let n0_bound = mass_norm_bound(m_bound, &p0);
                 for _ in 0..2 {
                     for (q, Mq) in Q.iter().zip(&MQ) {
                         let c = dot(Mq, &p);
@@ -517,7 +580,12 @@ pub fn lowest_eigenpairs(
                 op.project(&mut p);
                 spmv(M, &p, &mut Mx);
                 let n1 = dot(&p, &Mx).max(0.0).sqrt();
-                if n1 > 1e-8 * n0 && n1 > 0.0 && n1.is_finite() {
+                let independent = n1 > 1e-8 * n0_bound || {
+                    spmv(M, &p0, &mut Kx);
+                    let n0 = dot(&p0, &Kx).max(0.0).sqrt();
+                    n1 > 1e-8 * n0
+                };
+                if independent && n1 > 0.0 && n1.is_finite() {
                     p.iter_mut().for_each(|v| *v /= n1);
                     Mx.iter_mut().for_each(|v| *v /= n1);
                     applications += 1;
@@ -580,27 +648,41 @@ pub fn lowest_eigenpairs(
         // A step that neither restarts (basis full) nor meets an exhausted
         // basis can only stop the iteration, and only if every wanted pair
         // has converged (here m ≥ n_wanted + b: the early expansion above
-        // did not apply): the pairs are formed in order up to the first
-        // unconverged one, which decides that the Krylov step continues and
-        // leaves the rest unused. Otherwise all wanted pairs are needed.
+        // did not apply): the pairs are formed one by one, starting from
+        // the last step's first unconverged one (`suspect`, the likeliest
+        // to be unconverged still), up to the first unconverged one, which
+        // decides that the Krylov step continues and leaves the rest
+        // unused. Otherwise all wanted pairs are needed. A pair does not
+        // depend on when it is formed.
         if exhausted || m + b > max_vectors {
             vectors = ritz_vectors(&Q, U, &order[..n_ritz]);
-            for (&k, y) in order.iter().zip(&vectors) {
+            for (idx, (&k, y)) in order.iter().zip(&vectors).enumerate() {
                 let rel = residual_of(K, M, shared, sigma + 1.0 / S[k], y, &mut Kx, &mut Mx);
+                if all_converged && !converged(rel) {
+                    suspect = idx;
+                }
                 all_converged &= converged(rel);
                 lambda.push(sigma + 1.0 / S[k]);
                 residuals.push(rel);
             }
         } else if all_converged {
-            for &k in &order[..n_ritz] {
+            let mut pairs: Vec<Option<(f64, Vec<f64>, f64)>> = vec![None; n_ritz];
+            for idx in (0..n_ritz).map(|t| (suspect + t) % n_ritz) {
+                let (k, lam) = (order[idx], sigma + 1.0 / S[order[idx]]);
                 let y = ritz_vectors(&Q, U, &[k]).swap_remove(0);
-                let rel = residual_of(K, M, shared, sigma + 1.0 / S[k], &y, &mut Kx, &mut Mx);
-                lambda.push(sigma + 1.0 / S[k]);
-                vectors.push(y);
-                residuals.push(rel);
+                let rel = residual_of(K, M, shared, lam, &y, &mut Kx, &mut Mx);
+                pairs[idx] = Some((lam, y, rel));
                 if !converged(rel) {
                     all_converged = false;
+                    suspect = idx;
                     break;
+                }
+            }
+            if all_converged {
+                for (lam, y, rel) in pairs.into_iter().flatten() {
+                    lambda.push(lam);
+                    vectors.push(y);
+                    residuals.push(rel);
                 }
             }
         }
