@@ -125,7 +125,7 @@ pub fn spmv(A: SparseColMatRef<'_, usize, f64>, x: &[f64], y: &mut [f64]) {
 /// same (`shared`, as the assembled plate matrices do), else by two
 /// [`spmv`]; each sum is accumulated as in [`spmv`] (same terms, same
 /// order), so both ways give the same bits.
-fn spmv_pair(
+pub(super) fn spmv_pair(
     K: SparseColMatRef<'_, usize, f64>,
     M: SparseColMatRef<'_, usize, f64>,
     shared: bool,
@@ -157,7 +157,10 @@ fn spmv_pair(
 
 /// Whether K and M have one sparsity pattern (column pointers and row
 /// indices, sorted, no per-column counts).
-fn same_pattern(K: SparseColMatRef<'_, usize, f64>, M: SparseColMatRef<'_, usize, f64>) -> bool {
+pub(super) fn same_pattern(
+    K: SparseColMatRef<'_, usize, f64>,
+    M: SparseColMatRef<'_, usize, f64>,
+) -> bool {
     let (k, m) = (K.symbolic(), M.symbolic());
     k.nrows() == m.nrows()
         && k.ncols() == m.ncols()
@@ -171,7 +174,7 @@ fn same_pattern(K: SparseColMatRef<'_, usize, f64>, M: SparseColMatRef<'_, usize
 /// assembled column by column: `K_ij + s M_ij` where both have an entry,
 /// `K_ij` or `s M_ij` where one has (the sum of two terms does not depend
 /// on their order).
-fn shifted_lower(
+pub(super) fn shifted_lower(
     K: SparseColMatRef<'_, usize, f64>,
     M: SparseColMatRef<'_, usize, f64>,
     s: f64,
@@ -214,7 +217,7 @@ fn shifted_lower(
 
 /// `max(‖M‖₁, ‖M‖∞)` (largest column and row sums of |M_ij|), which bounds
 /// `|x|ᵀ |M| |x| ≤ ‖ |M| ‖₂ ‖x‖₂² ≤ max(‖M‖₁, ‖M‖∞) ‖x‖₂²`.
-fn abs_norm_bound(M: SparseColMatRef<'_, usize, f64>) -> f64 {
+pub(super) fn abs_norm_bound(M: SparseColMatRef<'_, usize, f64>) -> f64 {
     let sym = M.symbolic();
     let mut rows = vec![0.0f64; M.nrows()];
     let mut worst = 0.0f64;
@@ -236,7 +239,7 @@ fn abs_norm_bound(M: SparseColMatRef<'_, usize, f64>) -> f64 {
 /// covers that and the rounding of `r` and `xᵀx`. NaN (no bound) when
 /// `xᵀx` is not a normal number well above the underflow range, where the
 /// rounding bound does not hold.
-fn mass_norm_bound(r: f64, x: &[f64]) -> f64 {
+pub(super) fn mass_norm_bound(r: f64, x: &[f64]) -> f64 {
     let xx = dot(x, x);
     if xx.is_finite() && xx > 1e-250 {
         (2.0 * r * xx).sqrt()
@@ -321,7 +324,7 @@ fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
 /// `ks` of U, each accumulated in basis order (`y_k ← y_k + U[i,k] q_i`,
 /// i = 0, 1, …, from zero), in row blocks so that a block of every `q_i`
 /// is read once for all k.
-fn ritz_vectors(basis: &[Vec<f64>], U: MatRef<'_, f64>, ks: &[usize]) -> Vec<Vec<f64>> {
+pub(super) fn ritz_vectors(basis: &[Vec<f64>], U: MatRef<'_, f64>, ks: &[usize]) -> Vec<Vec<f64>> {
     const ROWS: usize = 256;
     let n = basis.first().map_or(0, Vec::len);
     let mut Y = vec![vec![0.0; n]; ks.len()];
@@ -337,9 +340,9 @@ fn ritz_vectors(basis: &[Vec<f64>], U: MatRef<'_, f64>, ks: &[usize]) -> Vec<Vec
 }
 
 /// xorshift64* uniform in (−1, 1): a reproducible random start block.
-struct Rng(u64);
+pub(super) struct Rng(pub(super) u64);
 impl Rng {
-    fn next(&mut self) -> f64 {
+    pub(super) fn next(&mut self) -> f64 {
         self.0 ^= self.0 >> 12;
         self.0 ^= self.0 << 25;
         self.0 ^= self.0 >> 27;
@@ -349,7 +352,7 @@ impl Rng {
 }
 
 /// The factored shift-invert operator and its pencil.
-struct ShiftInvert {
+pub(super) struct ShiftInvert {
     /// Sparse Cholesky factor `L Lᵀ` of `A = K − σM` (fill-reducing ordering):
     /// symbolic part and values.
     symbolic: SymbolicCholesky<usize>,
@@ -361,7 +364,7 @@ struct ShiftInvert {
 impl ShiftInvert {
     /// Factor the lower triangle `A` of `K − σM` (faer's sparse Cholesky
     /// with its default ordering and parameters).
-    fn factor(A: SparseColMatRef<'_, usize, f64>) -> std::result::Result<Self, String> {
+    pub(super) fn factor(A: SparseColMatRef<'_, usize, f64>) -> std::result::Result<Self, String> {
         let symbolic = factorize_symbolic_cholesky(
             A.symbolic(),
             Side::Lower,
@@ -418,6 +421,11 @@ impl ShiftInvert {
         );
     }
 
+    /// Whether faer chose its simplicial (column by column) factor.
+    pub(super) fn is_simplicial(&self) -> bool {
+        matches!(self.symbolic.raw(), SymbolicCholeskyRaw::Simplicial(_))
+    }
+
     /// `w = Op q = (K − σM)⁻¹ M q`, projected, for each given `M q`.
     ///
     /// The simplicial factor solves several right-hand sides in one pass
@@ -425,10 +433,10 @@ impl ShiftInvert {
     /// column (faer's sparse triangular solves), so the columns are those
     /// of separate solves; the supernodal one runs dense kernels whose
     /// rounding may depend on the column count and solves them one by one.
-    fn apply(&self, Mq: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    pub(super) fn apply(&self, Mq: &[Vec<f64>]) -> Vec<Vec<f64>> {
         let n = self.symbolic.nrows();
         let mut W: Vec<Vec<f64>> = Vec::with_capacity(Mq.len());
-        if matches!(self.symbolic.raw(), SymbolicCholeskyRaw::Simplicial(_)) {
+        if self.is_simplicial() {
             let mut x: Vec<f64> = Mq.iter().flatten().copied().collect();
             self.solve(&mut x);
             W.extend(x.chunks_exact(n).map(<[f64]>::to_vec));

@@ -13,7 +13,10 @@
 
 use faer::{Mat, Side};
 
-use super::eigen::{dense_eigenvalues, spmv};
+use super::eigen::{
+    Rng, ShiftInvert, abs_norm_bound, dense_eigenvalues, dot, mass_norm_bound, ritz_vectors,
+    same_pattern, shifted_lower, spmv, spmv_pair,
+};
 use super::element::{NDOF, Quad, acm_mass, acm_shape, dkq_stiffness};
 use super::mesh::bilinear_map;
 use super::*;
@@ -669,5 +672,79 @@ fn every_interior_point_of_the_duke_plates_is_located() {
                 }
             }
         }
+    }
+}
+
+/// The eigensolver's fused and blocked kernels give the bits of the plain
+/// loops they stand for (the solver's results do not depend on them): the
+/// two-column `spmv` and the one-pass K, M product against per-column
+/// iterator sums (full and lower-triangle patterns, an odd size), the Ritz
+/// vectors of a block against axpys in basis order, a multi-column
+/// shift-invert solve against one-column solves; and the M-norm bound holds,
+/// also for a vector on the slope dofs only.
+#[test]
+fn eigen_kernels_match_plain_loops_bit_for_bit() {
+    let sys = assemble(&swept_tapered(Support::Free, 4)).unwrap();
+    let (K, M) = (sys.K.as_ref(), sys.M.as_ref());
+    let n = K.nrows();
+    assert!(n % 2 == 1 && same_pattern(K, M));
+    let mut rng = Rng(0x1234_5678_9ABC_DEF1);
+    let mut random = |len: usize| -> Vec<f64> { (0..len).map(|_| rng.next()).collect() };
+    let plain = |A: faer::sparse::SparseColMatRef<'_, usize, f64>, x: &[f64]| -> Vec<f64> {
+        (0..A.ncols())
+            .map(|j| {
+                let rows = A.symbolic().row_idx_of_col_raw(j);
+                rows.iter()
+                    .zip(A.val_of_col(j))
+                    .map(|(&i, &a)| a * x[i])
+                    .sum()
+            })
+            .collect()
+    };
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let x = random(n);
+    let lower = shifted_lower(K, M, 1e3);
+    for A in [K, M, lower.as_ref()] {
+        let mut y = vec![0.0; n];
+        spmv(A, &x, &mut y);
+        assert_eq!(bits(&y), bits(&plain(A, &x)));
+    }
+    let (mut Kx, mut Mx) = (vec![0.0; n], vec![0.0; n]);
+    spmv_pair(K, M, true, &x, &mut Kx, &mut Mx);
+    assert_eq!(bits(&Kx), bits(&plain(K, &x)));
+    assert_eq!(bits(&Mx), bits(&plain(M, &x)));
+
+    // Ritz vectors over several row blocks.
+    let basis: Vec<Vec<f64>> = (0..7).map(|_| random(600)).collect();
+    let U = Mat::<f64>::from_fn(7, 7, |i, j| ((i * 7 + j) as f64 * 0.37).sin());
+    let ks = [6, 2, 5];
+    for (y, &k) in ritz_vectors(&basis, U.as_ref(), &ks).iter().zip(&ks) {
+        let mut r = vec![0.0; 600];
+        for (i, q) in basis.iter().enumerate() {
+            r.iter_mut().zip(q).for_each(|(v, a)| *v += U[(i, k)] * a);
+        }
+        assert_eq!(bits(y), bits(&r));
+    }
+
+    // Five right-hand sides: faer's four-column and one-column branches.
+    let op = ShiftInvert::factor(lower.as_ref()).unwrap();
+    assert!(op.is_simplicial());
+    let rhs: Vec<Vec<f64>> = (0..5).map(|_| random(n)).collect();
+    for (w, b) in op.apply(&rhs).iter().zip(&rhs) {
+        assert_eq!(bits(w), bits(&op.apply(std::slice::from_ref(b))[0]));
+    }
+
+    let r = abs_norm_bound(M);
+    let slopes: Vec<f64> = (0..n)
+        .map(|i| if i % 3 == 0 { 0.0 } else { x[i] })
+        .collect();
+    for v in [x, slopes] {
+        spmv(M, &v, &mut Mx);
+        let norm = dot(&v, &Mx).max(0.0).sqrt();
+        let bound = mass_norm_bound(r, &v);
+        assert!(
+            norm > 0.0 && norm <= bound && bound < 1e3 * norm,
+            "{norm} {bound}"
+        );
     }
 }
