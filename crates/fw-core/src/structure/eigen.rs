@@ -316,8 +316,27 @@ fn norm(a: &[f64]) -> f64 {
     dot(a, a).sqrt()
 }
 
+/// `y ← y + α x` element by element (a product, then a sum: no fused
+/// multiply-add, so the vectorised lanes round as the scalar form does),
+/// vectorised like [`dot`].
 fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
-    y.iter_mut().zip(x).for_each(|(v, a)| *v += alpha * a);
+    struct Axpy<'a>(f64, &'a [f64], &'a mut [f64]);
+    impl pulp::WithSimd for Axpy<'_> {
+        type Output = ();
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, simd: S) {
+            let Axpy(alpha, x, y) = self;
+            let n = x.len().min(y.len());
+            let (xs, xt) = S::as_simd_f64s(&x[..n]);
+            let (ys, yt) = S::as_mut_simd_f64s(&mut y[..n]);
+            let a = simd.splat_f64s(alpha);
+            for (v, x) in ys.iter_mut().zip(xs) {
+                *v = simd.add_f64s(*v, simd.mul_f64s(a, *x));
+            }
+            yt.iter_mut().zip(xt).for_each(|(v, x)| *v += alpha * x);
+        }
+    }
+    pulp::Arch::new().dispatch(Axpy(alpha, x, y))
 }
 
 /// Ritz vectors `y_k = Σ_i U[i,k] q_i` of the basis `q_i` for the columns
