@@ -120,54 +120,69 @@ pub fn spmv(A: SparseColMatRef<'_, usize, f64>, x: &[f64], y: &mut [f64]) {
     }
 }
 
-/// `Kx = K x` and `Mx = M x` for symmetric sparse K, M stored in full and
-/// of one size, in one pass over the shared pattern where K and M have the
-/// same (`shared`, as the assembled plate matrices do), else by two
-/// [`spmv`]; each sum is accumulated as in [`spmv`] (same terms, same
-/// order), so both ways give the same bits.
-pub(super) fn spmv_pair(
-    K: SparseColMatRef<'_, usize, f64>,
-    M: SparseColMatRef<'_, usize, f64>,
-    shared: bool,
-    x: &[f64],
-    Kx: &mut [f64],
-    Mx: &mut [f64],
-) {
-    if !shared {
-        spmv(K, x, Kx);
-        spmv(M, x, Mx);
-        return;
-    }
-    let sym = K.symbolic();
-    for (j, (kj, mj)) in Kx.iter_mut().zip(Mx.iter_mut()).enumerate().take(K.ncols()) {
-        let (mut sk, mut sm) = (-0.0, -0.0);
-        for ((&i, &k), &m) in sym
-            .row_idx_of_col_raw(j)
-            .iter()
-            .zip(K.val_of_col(j))
-            .zip(M.val_of_col(j))
-        {
-            sk += k * x[i];
-            sm += m * x[i];
-        }
-        *kj = sk;
-        *mj = sm;
-    }
+/// The pencil (K, M): symmetric sparse matrices of one size stored in full,
+/// with whether they have one sparsity pattern (column pointers and row
+/// indices, no per-column counts), as the assembled plate matrices do.
+#[derive(Clone, Copy)]
+pub(super) struct Pencil<'a> {
+    K: SparseColMatRef<'a, usize, f64>,
+    M: SparseColMatRef<'a, usize, f64>,
+    pub(super) shared: bool,
 }
 
-/// Whether K and M have one sparsity pattern (column pointers and row
-/// indices, sorted, no per-column counts).
-pub(super) fn same_pattern(
-    K: SparseColMatRef<'_, usize, f64>,
-    M: SparseColMatRef<'_, usize, f64>,
-) -> bool {
-    let (k, m) = (K.symbolic(), M.symbolic());
-    k.nrows() == m.nrows()
-        && k.ncols() == m.ncols()
-        && k.col_nnz().is_none()
-        && m.col_nnz().is_none()
-        && k.col_ptr() == m.col_ptr()
-        && k.row_idx() == m.row_idx()
+impl<'a> Pencil<'a> {
+    pub(super) fn new(
+        K: SparseColMatRef<'a, usize, f64>,
+        M: SparseColMatRef<'a, usize, f64>,
+    ) -> Self {
+        let (k, m) = (K.symbolic(), M.symbolic());
+        let shared = k.nrows() == m.nrows()
+            && k.ncols() == m.ncols()
+            && k.col_nnz().is_none()
+            && m.col_nnz().is_none()
+            && k.col_ptr() == m.col_ptr()
+            && k.row_idx() == m.row_idx();
+        Pencil { K, M, shared }
+    }
+
+    /// `Kx = K x` and `Mx = M x`: in one pass over the shared pattern, else
+    /// by two [`spmv`]; each sum is accumulated as in [`spmv`] (same terms,
+    /// same order), so both ways give the same bits.
+    pub(super) fn apply(&self, x: &[f64], Kx: &mut [f64], Mx: &mut [f64]) {
+        let (K, M) = (self.K, self.M);
+        if !self.shared {
+            spmv(K, x, Kx);
+            spmv(M, x, Mx);
+            return;
+        }
+        let sym = K.symbolic();
+        for (j, (kj, mj)) in Kx.iter_mut().zip(Mx.iter_mut()).enumerate().take(K.ncols()) {
+            let (mut sk, mut sm) = (-0.0, -0.0);
+            for ((&i, &k), &m) in sym
+                .row_idx_of_col_raw(j)
+                .iter()
+                .zip(K.val_of_col(j))
+                .zip(M.val_of_col(j))
+            {
+                sk += k * x[i];
+                sm += m * x[i];
+            }
+            *kj = sk;
+            *mj = sm;
+        }
+    }
+
+    /// [`relative_residual`] of (λ, v).
+    fn residual(&self, lam: f64, v: &[f64], Kx: &mut [f64], Mx: &mut [f64]) -> f64 {
+        self.apply(v, Kx, Mx);
+        let r: f64 = Kx
+            .iter()
+            .zip(Mx.iter())
+            .map(|(a, b)| (a - lam * b).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        r / norm(Kx).max(lam.abs() * norm(Mx)).max(f64::MIN_POSITIVE)
+    }
 }
 
 /// The lower triangle (i ≥ j) of `K + s M` for sparse K, M of one size,
@@ -289,27 +304,7 @@ pub(crate) fn relative_residual(
     Kx: &mut [f64],
     Mx: &mut [f64],
 ) -> f64 {
-    residual_of(K, M, same_pattern(K, M), lam, v, Kx, Mx)
-}
-
-/// [`relative_residual`] with [`same_pattern`] of K and M given.
-fn residual_of(
-    K: SparseColMatRef<'_, usize, f64>,
-    M: SparseColMatRef<'_, usize, f64>,
-    shared: bool,
-    lam: f64,
-    v: &[f64],
-    Kx: &mut [f64],
-    Mx: &mut [f64],
-) -> f64 {
-    spmv_pair(K, M, shared, v, Kx, Mx);
-    let r: f64 = Kx
-        .iter()
-        .zip(Mx.iter())
-        .map(|(a, b)| (a - lam * b).powi(2))
-        .sum::<f64>()
-        .sqrt();
-    r / norm(Kx).max(lam.abs() * norm(Mx)).max(f64::MIN_POSITIVE)
+    Pencil::new(K, M).residual(lam, v, Kx, Mx)
 }
 
 fn norm(a: &[f64]) -> f64 {
@@ -545,7 +540,7 @@ pub fn lowest_eigenpairs(
     }
     .min(n_avail);
 
-    let shared = same_pattern(K, M);
+    let pencil = Pencil::new(K, M);
     // A = K − σ M, lower triangle, factored.
     let A = shifted_lower(K, M, -sigma);
     let singular = |e: String| Error::Singular {
@@ -684,7 +679,7 @@ pub fn lowest_eigenpairs(
         if exhausted || m + b > max_vectors {
             vectors = ritz_vectors(&Q, U, &order[..n_ritz]);
             for (idx, (&k, y)) in order.iter().zip(&vectors).enumerate() {
-                let rel = residual_of(K, M, shared, sigma + 1.0 / S[k], y, &mut Kx, &mut Mx);
+                let rel = pencil.residual(sigma + 1.0 / S[k], y, &mut Kx, &mut Mx);
                 if all_converged && !converged(rel) {
                     suspect = idx;
                 }
@@ -697,7 +692,7 @@ pub fn lowest_eigenpairs(
             for idx in (0..n_ritz).map(|t| (suspect + t) % n_ritz) {
                 let (k, lam) = (order[idx], sigma + 1.0 / S[order[idx]]);
                 let y = ritz_vectors(&Q, U, &[k]).swap_remove(0);
-                let rel = residual_of(K, M, shared, lam, &y, &mut Kx, &mut Mx);
+                let rel = pencil.residual(lam, &y, &mut Kx, &mut Mx);
                 pairs[idx] = Some((lam, y, rel));
                 if !converged(rel) {
                     all_converged = false;

@@ -14,8 +14,8 @@
 use faer::{Mat, Side};
 
 use super::eigen::{
-    Rng, ShiftInvert, abs_norm_bound, dense_eigenvalues, dot, mass_norm_bound, ritz_vectors,
-    same_pattern, shifted_lower, spmv, spmv_pair,
+    Pencil, Rng, ShiftInvert, abs_norm_bound, dense_eigenvalues, dot, mass_norm_bound,
+    ritz_vectors, shifted_lower, spmv,
 };
 use super::element::{NDOF, Quad, acm_mass, acm_shape, dkq_stiffness};
 use super::mesh::bilinear_map;
@@ -687,7 +687,8 @@ fn eigen_kernels_match_plain_loops_bit_for_bit() {
     let sys = assemble(&swept_tapered(Support::Free, 4)).unwrap();
     let (K, M) = (sys.K.as_ref(), sys.M.as_ref());
     let n = K.nrows();
-    assert!(n % 2 == 1 && same_pattern(K, M));
+    let pencil = Pencil::new(K, M);
+    assert!(n % 2 == 1 && pencil.shared);
     let mut rng = Rng(0x1234_5678_9ABC_DEF1);
     let mut random = |len: usize| -> Vec<f64> { (0..len).map(|_| rng.next()).collect() };
     let plain = |A: faer::sparse::SparseColMatRef<'_, usize, f64>, x: &[f64]| -> Vec<f64> {
@@ -710,7 +711,7 @@ fn eigen_kernels_match_plain_loops_bit_for_bit() {
         assert_eq!(bits(&y), bits(&plain(A, &x)));
     }
     let (mut Kx, mut Mx) = (vec![0.0; n], vec![0.0; n]);
-    spmv_pair(K, M, true, &x, &mut Kx, &mut Mx);
+    pencil.apply(&x, &mut Kx, &mut Mx);
     assert_eq!(bits(&Kx), bits(&plain(K, &x)));
     assert_eq!(bits(&Mx), bits(&plain(M, &x)));
 
