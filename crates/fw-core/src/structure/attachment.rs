@@ -352,12 +352,14 @@ pub fn residual_attachment_modes(
             y
         })
         .collect();
-    let Mpsi = Mat::<f64>::from_fn(k, k, |i, j| {
-        0.5 * (dot(&psi[i], &MP[j]) + dot(&psi[j], &MP[i]))
-    });
-    let Kpsi = Mat::<f64>::from_fn(k, k, |i, j| {
-        0.5 * (dot(&psi[i], &KP[j]) + dot(&psi[j], &KP[i]))
-    });
+    // Symmetrised Gram matrices ½ (ψᵢᵀ A ψⱼ + ψⱼᵀ A ψᵢ), each product ψᵢᵀ(Aψⱼ)
+    // formed once.
+    let gram = |AP: &[Vec<f64>]| {
+        let G = Mat::<f64>::from_fn(k, k, |i, j| dot(&psi[i], &AP[j]));
+        Mat::<f64>::from_fn(k, k, |i, j| 0.5 * (G[(i, j)] + G[(j, i)]))
+    };
+    let Mpsi = gram(&MP);
+    let Kpsi = gram(&KP);
     let num = |e: String| Error::Numerical {
         what: format!("attachment-mode re-orthonormalisation: {e}"),
     };
