@@ -16,10 +16,12 @@
 //! A block size b > 1 finds eigenvalues of multiplicity up to b (symmetric
 //! plates have double modes).
 
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{
+    LltRef, SymbolicCholesky, SymbolicCholeskyRaw, factorize_symbolic_cholesky,
+};
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
-use faer::{Mat, MatMut, Side};
+use faer::{Conj, Mat, MatMut, MatRef, Side};
 
 use crate::error::{Error, Result};
 
@@ -81,16 +83,105 @@ pub struct EigenSolution {
 
 /// y = A x for a symmetric sparse matrix stored in full (both triangles,
 /// as K and M are): `y_j = Σ_i A_ij x_i`, one gather over column j each
-/// (no scattered writes).
+/// (no scattered writes), summed in storage order from −0.0 (as
+/// `Iterator::sum`). Two columns are summed side by side (two independent
+/// chains of additions, the same terms in the same order per column).
 pub fn spmv(A: SparseColMatRef<'_, usize, f64>, x: &[f64], y: &mut [f64]) {
     let sym = A.symbolic();
-    for (j, yj) in y.iter_mut().enumerate().take(A.ncols()) {
-        *yj = sym
-            .row_idx_of_col_raw(j)
+    let col = |j: usize| (sym.row_idx_of_col_raw(j), A.val_of_col(j));
+    let n = A.ncols().min(y.len());
+    let mut pairs = y[..n].chunks_exact_mut(2);
+    for (jp, yp) in pairs.by_ref().enumerate() {
+        let ((r0, v0), (r1, v1)) = (col(2 * jp), col(2 * jp + 1));
+        let len = r0.len().min(r1.len());
+        let (mut s0, mut s1) = (-0.0, -0.0);
+        for (((&i0, &a0), &i1), &a1) in r0[..len]
             .iter()
-            .zip(A.val_of_col(j))
-            .map(|(&i, &a)| a * x[i])
-            .sum();
+            .zip(&v0[..len])
+            .zip(&r1[..len])
+            .zip(&v1[..len])
+        {
+            s0 += a0 * x[i0];
+            s1 += a1 * x[i1];
+        }
+        let rest = |s: f64, r: &[usize], v: &[f64]| {
+            r[len..]
+                .iter()
+                .zip(&v[len..])
+                .fold(s, |s, (&i, &a)| s + a * x[i])
+        };
+        yp[0] = rest(s0, r0, v0);
+        yp[1] = rest(s1, r1, v1);
+    }
+    let done = n - pairs.into_remainder().len();
+    for (j, yj) in y.iter_mut().enumerate().take(n).skip(done) {
+        let (r, v) = col(j);
+        *yj = r.iter().zip(v).map(|(&i, &a)| a * x[i]).sum();
+    }
+}
+
+/// The pencil (K, M): symmetric sparse matrices of one size stored in full,
+/// with whether they have one sparsity pattern (column pointers and row
+/// indices, no per-column counts), as the assembled plate matrices do.
+#[derive(Clone, Copy)]
+pub(super) struct Pencil<'a> {
+    K: SparseColMatRef<'a, usize, f64>,
+    M: SparseColMatRef<'a, usize, f64>,
+    pub(super) shared: bool,
+}
+
+impl<'a> Pencil<'a> {
+    pub(super) fn new(
+        K: SparseColMatRef<'a, usize, f64>,
+        M: SparseColMatRef<'a, usize, f64>,
+    ) -> Self {
+        let (k, m) = (K.symbolic(), M.symbolic());
+        let shared = k.nrows() == m.nrows()
+            && k.ncols() == m.ncols()
+            && k.col_nnz().is_none()
+            && m.col_nnz().is_none()
+            && k.col_ptr() == m.col_ptr()
+            && k.row_idx() == m.row_idx();
+        Pencil { K, M, shared }
+    }
+
+    /// `Kx = K x` and `Mx = M x`: in one pass over the shared pattern, else
+    /// by two [`spmv`]; each sum is accumulated as in [`spmv`] (same terms,
+    /// same order), so both ways give the same bits.
+    pub(super) fn apply(&self, x: &[f64], Kx: &mut [f64], Mx: &mut [f64]) {
+        let (K, M) = (self.K, self.M);
+        if !self.shared {
+            spmv(K, x, Kx);
+            spmv(M, x, Mx);
+            return;
+        }
+        let sym = K.symbolic();
+        for (j, (kj, mj)) in Kx.iter_mut().zip(Mx.iter_mut()).enumerate().take(K.ncols()) {
+            let (mut sk, mut sm) = (-0.0, -0.0);
+            for ((&i, &k), &m) in sym
+                .row_idx_of_col_raw(j)
+                .iter()
+                .zip(K.val_of_col(j))
+                .zip(M.val_of_col(j))
+            {
+                sk += k * x[i];
+                sm += m * x[i];
+            }
+            *kj = sk;
+            *mj = sm;
+        }
+    }
+
+    /// [`relative_residual`] of (λ, v).
+    fn residual(&self, lam: f64, v: &[f64], Kx: &mut [f64], Mx: &mut [f64]) -> f64 {
+        self.apply(v, Kx, Mx);
+        let r: f64 = Kx
+            .iter()
+            .zip(Mx.iter())
+            .map(|(a, b)| (a - lam * b).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        r / norm(Kx).max(lam.abs() * norm(Mx)).max(f64::MIN_POSITIVE)
     }
 }
 
@@ -98,7 +189,7 @@ pub fn spmv(A: SparseColMatRef<'_, usize, f64>, x: &[f64], y: &mut [f64]) {
 /// assembled column by column: `K_ij + s M_ij` where both have an entry,
 /// `K_ij` or `s M_ij` where one has (the sum of two terms does not depend
 /// on their order).
-fn shifted_lower(
+pub(super) fn shifted_lower(
     K: SparseColMatRef<'_, usize, f64>,
     M: SparseColMatRef<'_, usize, f64>,
     s: f64,
@@ -137,6 +228,39 @@ fn shifted_lower(
         SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx),
         val,
     )
+}
+
+/// `max(‖M‖₁, ‖M‖∞)` (largest column and row sums of |M_ij|), which bounds
+/// `|x|ᵀ |M| |x| ≤ ‖ |M| ‖₂ ‖x‖₂² ≤ max(‖M‖₁, ‖M‖∞) ‖x‖₂²`.
+pub(super) fn abs_norm_bound(M: SparseColMatRef<'_, usize, f64>) -> f64 {
+    let sym = M.symbolic();
+    let mut rows = vec![0.0f64; M.nrows()];
+    let mut worst = 0.0f64;
+    for j in 0..M.ncols() {
+        let mut col = 0.0;
+        for (&i, &v) in sym.row_idx_of_col_raw(j).iter().zip(M.val_of_col(j)) {
+            col += v.abs();
+            rows[i] += v.abs();
+        }
+        worst = worst.max(col);
+    }
+    rows.into_iter().fold(worst, f64::max)
+}
+
+/// An upper bound of the computed M-norm `√max(xᵀ (M x), 0)` of x, by
+/// [`spmv`] and [`dot`] (any summation order), from `r` =
+/// [`abs_norm_bound`] of M: `√(2 r xᵀx)`. The computed `xᵀ(Mx)` is at most
+/// `(1 + γ)·|x|ᵀ|M||x|`, γ ≈ (n + nnz per column)·ε ≪ 1, and the factor 2
+/// covers that and the rounding of `r` and `xᵀx`. NaN (no bound) when
+/// `xᵀx` is not a normal number well above the underflow range, where the
+/// rounding bound does not hold.
+pub(super) fn mass_norm_bound(r: f64, x: &[f64]) -> f64 {
+    let xx = dot(x, x);
+    if xx.is_finite() && xx > 1e-250 {
+        (2.0 * r * xx).sqrt()
+    } else {
+        f64::NAN
+    }
 }
 
 /// `aᵀb` with four vector accumulators, vectorised with the instruction set
@@ -180,29 +304,59 @@ pub(crate) fn relative_residual(
     Kx: &mut [f64],
     Mx: &mut [f64],
 ) -> f64 {
-    spmv(K, v, Kx);
-    spmv(M, v, Mx);
-    let r: f64 = Kx
-        .iter()
-        .zip(Mx.iter())
-        .map(|(a, b)| (a - lam * b).powi(2))
-        .sum::<f64>()
-        .sqrt();
-    r / norm(Kx).max(lam.abs() * norm(Mx)).max(f64::MIN_POSITIVE)
+    Pencil::new(K, M).residual(lam, v, Kx, Mx)
 }
 
 fn norm(a: &[f64]) -> f64 {
     dot(a, a).sqrt()
 }
 
+/// `y ← y + α x` element by element (a product, then a sum: no fused
+/// multiply-add, so the vectorised lanes round as the scalar form does),
+/// vectorised like [`dot`].
 fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
-    y.iter_mut().zip(x).for_each(|(v, a)| *v += alpha * a);
+    struct Axpy<'a>(f64, &'a [f64], &'a mut [f64]);
+    impl pulp::WithSimd for Axpy<'_> {
+        type Output = ();
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, simd: S) {
+            let Axpy(alpha, x, y) = self;
+            let n = x.len().min(y.len());
+            let (xs, xt) = S::as_simd_f64s(&x[..n]);
+            let (ys, yt) = S::as_mut_simd_f64s(&mut y[..n]);
+            let a = simd.splat_f64s(alpha);
+            for (v, x) in ys.iter_mut().zip(xs) {
+                *v = simd.add_f64s(*v, simd.mul_f64s(a, *x));
+            }
+            yt.iter_mut().zip(xt).for_each(|(v, x)| *v += alpha * x);
+        }
+    }
+    pulp::Arch::new().dispatch(Axpy(alpha, x, y))
+}
+
+/// Ritz vectors `y_k = Σ_i U[i,k] q_i` of the basis `q_i` for the columns
+/// `ks` of U, each accumulated in basis order (`y_k ← y_k + U[i,k] q_i`,
+/// i = 0, 1, …, from zero), in row blocks so that a block of every `q_i`
+/// is read once for all k.
+pub(super) fn ritz_vectors(basis: &[Vec<f64>], U: MatRef<'_, f64>, ks: &[usize]) -> Vec<Vec<f64>> {
+    const ROWS: usize = 256;
+    let n = basis.first().map_or(0, Vec::len);
+    let mut Y = vec![vec![0.0; n]; ks.len()];
+    for start in (0..n).step_by(ROWS) {
+        let rows = start..(start + ROWS).min(n);
+        for (i, q) in basis.iter().enumerate() {
+            for (y, &k) in Y.iter_mut().zip(ks) {
+                axpy(U[(i, k)], &q[rows.clone()], &mut y[rows.clone()]);
+            }
+        }
+    }
+    Y
 }
 
 /// xorshift64* uniform in (−1, 1): a reproducible random start block.
-struct Rng(u64);
+pub(super) struct Rng(pub(super) u64);
 impl Rng {
-    fn next(&mut self) -> f64 {
+    pub(super) fn next(&mut self) -> f64 {
         self.0 ^= self.0 >> 12;
         self.0 ^= self.0 << 25;
         self.0 ^= self.0 >> 27;
@@ -212,13 +366,50 @@ impl Rng {
 }
 
 /// The factored shift-invert operator and its pencil.
-struct ShiftInvert {
-    llt: Llt<usize, f64>,
+pub(super) struct ShiftInvert {
+    /// Sparse Cholesky factor `L Lᵀ` of `A = K − σM` (fill-reducing ordering):
+    /// symbolic part and values.
+    symbolic: SymbolicCholesky<usize>,
+    values: Vec<f64>,
     /// M-orthonormal vectors to project out, with M times each.
     deflate: Vec<(Vec<f64>, Vec<f64>)>,
 }
 
 impl ShiftInvert {
+    /// Factor the lower triangle `A` of `K − σM` (faer's sparse Cholesky
+    /// with its default ordering and parameters).
+    pub(super) fn factor(A: SparseColMatRef<'_, usize, f64>) -> std::result::Result<Self, String> {
+        let symbolic = factorize_symbolic_cholesky(
+            A.symbolic(),
+            Side::Lower,
+            Default::default(),
+            Default::default(),
+        )
+        .map_err(|e| format!("{e:?}"))?;
+        let mut values = vec![0.0; symbolic.len_val()];
+        let par = faer::get_global_parallelism();
+        let mut scratch = MemBuffer::try_new(
+            symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()),
+        )
+        .map_err(|e| format!("{e:?}"))?;
+        symbolic
+            .factorize_numeric_llt::<f64>(
+                &mut values,
+                A,
+                Side::Lower,
+                Default::default(),
+                par,
+                MemStack::new(&mut scratch),
+                Default::default(),
+            )
+            .map_err(|e| format!("{e:?}"))?;
+        Ok(ShiftInvert {
+            symbolic,
+            values,
+            deflate: Vec::new(),
+        })
+    }
+
     /// Remove the deflated directions: x ← x − Σ r (rᵀ M x).
     fn project(&self, x: &mut [f64]) {
         for _ in 0..2 {
@@ -229,14 +420,49 @@ impl ShiftInvert {
         }
     }
 
-    /// w = Op q = (K − σM)⁻¹ M q, projected; `Mq` given.
-    fn apply(&self, Mq: &[f64]) -> Vec<f64> {
-        let mut w = Mq.to_vec();
-        let n = w.len();
-        self.llt
-            .solve_in_place(MatMut::from_column_major_slice_mut(&mut w, n, 1));
-        self.project(&mut w);
-        w
+    /// `A⁻¹` applied in place to the columns of the column-major `n × k`
+    /// matrix `x`.
+    fn solve(&self, x: &mut [f64]) {
+        let n = self.symbolic.nrows();
+        let k = x.len() / n.max(1);
+        let par = faer::get_global_parallelism();
+        let mut scratch = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(k, par));
+        LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(x, n, k),
+            par,
+            MemStack::new(&mut scratch),
+        );
+    }
+
+    /// Whether faer chose its simplicial (column by column) factor.
+    pub(super) fn is_simplicial(&self) -> bool {
+        matches!(self.symbolic.raw(), SymbolicCholeskyRaw::Simplicial(_))
+    }
+
+    /// `w = Op q = (K − σM)⁻¹ M q`, projected, for each given `M q`.
+    ///
+    /// The simplicial factor solves several right-hand sides in one pass
+    /// over L with the operations of the one-column solve, column by
+    /// column (faer's sparse triangular solves), so the columns are those
+    /// of separate solves; the supernodal one runs dense kernels whose
+    /// rounding may depend on the column count and solves them one by one.
+    pub(super) fn apply(&self, Mq: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let n = self.symbolic.nrows();
+        let mut W: Vec<Vec<f64>> = Vec::with_capacity(Mq.len());
+        if self.is_simplicial() {
+            let mut x: Vec<f64> = Mq.iter().flatten().copied().collect();
+            self.solve(&mut x);
+            W.extend(x.chunks_exact(n).map(<[f64]>::to_vec));
+        } else {
+            for mq in Mq {
+                let mut w = mq.clone();
+                self.solve(&mut w);
+                W.push(w);
+            }
+        }
+        W.iter_mut().for_each(|w| self.project(w));
+        W
     }
 }
 
@@ -314,26 +540,22 @@ pub fn lowest_eigenpairs(
     }
     .min(n_avail);
 
+    let pencil = Pencil::new(K, M);
     // A = K − σ M, lower triangle, factored.
     let A = shifted_lower(K, M, -sigma);
     let singular = |e: String| Error::Singular {
         what: format!("Cholesky of K − σM (σ = {sigma:e}): {e}"),
     };
-    let symbolic =
-        SymbolicLlt::try_new(A.symbolic(), Side::Lower).map_err(|e| singular(format!("{e:?}")))?;
-    let llt = Llt::try_new_with_symbolic(symbolic, A.as_ref(), Side::Lower)
-        .map_err(|e| singular(format!("{e:?}")))?;
+    let mut op = ShiftInvert::factor(A.as_ref()).map_err(singular)?;
 
+    let m_bound = abs_norm_bound(M);
     let mut deflation = Vec::with_capacity(deflate.len());
     for r in deflate {
         let mut Mr = vec![0.0; n];
         spmv(M, r, &mut Mr);
         deflation.push((r.clone(), Mr));
     }
-    let op = ShiftInvert {
-        llt,
-        deflate: deflation,
-    };
+    op.deflate = deflation;
 
     let mut rng = Rng(params.seed ^ 0x9E37_79B9_7F4A_7C15 | 1);
     let mut Q: Vec<Vec<f64>> = Vec::with_capacity(max_vectors);
@@ -353,6 +575,9 @@ pub fn lowest_eigenpairs(
     let mut h_done = 0usize;
     // Worst wanted residual at each restart (stall detection).
     let mut worst_history: Vec<f64> = Vec::new();
+    // Index (in `order`) of the first unconverged wanted Ritz pair of the
+    // last Rayleigh–Ritz step that had one.
+    let mut suspect = 0usize;
 
     loop {
         // --- expand the basis with the candidate block P ---
@@ -363,8 +588,11 @@ pub fn lowest_eigenpairs(
             }
             for attempt in 0..3 {
                 op.project(&mut p);
-                spmv(M, &p, &mut Mx);
-                let n0 = dot(&p, &Mx).max(0.0).sqrt();
+                // ‖p‖_M before the orthogonalisation, n0, enters only the
+                // dependence test below, which a bound n0 ≤ n0_bound decides
+                // unless n1 ≤ 1e-8 n0_bound; then n0 itself is formed.
+                let p0 = p.clone();
+                let n0_bound = mass_norm_bound(m_bound, &p0);
                 for _ in 0..2 {
                     for (q, Mq) in Q.iter().zip(&MQ) {
                         let c = dot(Mq, &p);
@@ -374,14 +602,17 @@ pub fn lowest_eigenpairs(
                 op.project(&mut p);
                 spmv(M, &p, &mut Mx);
                 let n1 = dot(&p, &Mx).max(0.0).sqrt();
-                if n1 > 1e-8 * n0 && n1 > 0.0 && n1.is_finite() {
+                let independent = n1 > 1e-8 * n0_bound || {
+                    spmv(M, &p0, &mut Kx);
+                    let n0 = dot(&p0, &Kx).max(0.0).sqrt();
+                    n1 > 1e-8 * n0
+                };
+                if independent && n1 > 0.0 && n1.is_finite() {
                     p.iter_mut().for_each(|v| *v /= n1);
                     Mx.iter_mut().for_each(|v| *v /= n1);
-                    let w = op.apply(&Mx);
                     applications += 1;
                     Q.push(p);
                     MQ.push(Mx.clone());
-                    W.push(w);
                     added += 1;
                     break;
                 }
@@ -392,6 +623,10 @@ pub fn lowest_eigenpairs(
                 p = (0..n).map(|_| rng.next()).collect();
             }
         }
+
+        // Op applied to the new block at once (the orthogonalisation above
+        // uses Q and MQ only).
+        W.extend(op.apply(&MQ[MQ.len() - added..]));
 
         // --- Rayleigh–Ritz on span(Q) ---
         let m = Q.len();
@@ -427,27 +662,51 @@ pub fn lowest_eigenpairs(
         // θ ascending → take from the top (largest θ = smallest λ).
         let order: Vec<usize> = (0..m).rev().filter(|&k| S[k] > 0.0).collect();
         let n_ritz = order.len().min(n_wanted);
-        let ritz = |k: usize, basis: &[Vec<f64>]| -> Vec<f64> {
-            let mut y = vec![0.0; n];
-            for (i, q) in basis.iter().enumerate() {
-                axpy(U[(i, k)], q, &mut y);
-            }
-            y
-        };
         let mut lambda = Vec::with_capacity(n_ritz);
         let mut vectors = Vec::with_capacity(n_ritz);
         let mut residuals = Vec::with_capacity(n_ritz);
         let mut all_converged = n_ritz == n_wanted;
-        for &k in order.iter().take(n_ritz) {
-            let lam = sigma + 1.0 / S[k];
-            let y = ritz(k, &Q);
-            let rel = relative_residual(K, M, lam, &y, &mut Kx, &mut Mx);
-            if rel.is_nan() || rel > params.tolerance {
-                all_converged = false;
+        let converged = |rel: f64| !(rel.is_nan() || rel > params.tolerance);
+        // A step that neither restarts (basis full) nor meets an exhausted
+        // basis can only stop the iteration, and only if every wanted pair
+        // has converged (here m ≥ n_wanted + b: the early expansion above
+        // did not apply): the pairs are formed one by one, starting from
+        // the last step's first unconverged one (`suspect`, the likeliest
+        // to be unconverged still), up to the first unconverged one, which
+        // decides that the Krylov step continues and leaves the rest
+        // unused. Otherwise all wanted pairs are needed. A pair does not
+        // depend on when it is formed.
+        if exhausted || m + b > max_vectors {
+            vectors = ritz_vectors(&Q, U, &order[..n_ritz]);
+            for (idx, (&k, y)) in order.iter().zip(&vectors).enumerate() {
+                let rel = pencil.residual(sigma + 1.0 / S[k], y, &mut Kx, &mut Mx);
+                if all_converged && !converged(rel) {
+                    suspect = idx;
+                }
+                all_converged &= converged(rel);
+                lambda.push(sigma + 1.0 / S[k]);
+                residuals.push(rel);
             }
-            lambda.push(lam);
-            vectors.push(y);
-            residuals.push(rel);
+        } else if all_converged {
+            let mut pairs: Vec<Option<(f64, Vec<f64>, f64)>> = vec![None; n_ritz];
+            for idx in (0..n_ritz).map(|t| (suspect + t) % n_ritz) {
+                let (k, lam) = (order[idx], sigma + 1.0 / S[order[idx]]);
+                let y = ritz_vectors(&Q, U, &[k]).swap_remove(0);
+                let rel = pencil.residual(lam, &y, &mut Kx, &mut Mx);
+                pairs[idx] = Some((lam, y, rel));
+                if !converged(rel) {
+                    all_converged = false;
+                    suspect = idx;
+                    break;
+                }
+            }
+            if all_converged {
+                for (lam, y, rel) in pairs.into_iter().flatten() {
+                    lambda.push(lam);
+                    vectors.push(y);
+                    residuals.push(rel);
+                }
+            }
         }
         // Converged, with at least one block beyond the wanted modes so that a
         // missing (multiple) eigenvalue has had its chance to appear.
@@ -504,9 +763,12 @@ pub fn lowest_eigenpairs(
                 .min(max_vectors.saturating_sub(b))
                 .max(1);
             let kept: Vec<usize> = order.iter().take(keep).cloned().collect();
-            let newQ: Vec<Vec<f64>> = kept.iter().map(|&k| ritz(k, &Q)).collect();
-            let newMQ: Vec<Vec<f64>> = kept.iter().map(|&k| ritz(k, &MQ)).collect();
-            let newW: Vec<Vec<f64>> = kept.iter().map(|&k| ritz(k, &W)).collect();
+            // The first kept Ritz vectors are the wanted ones just formed.
+            let mut newQ = vectors;
+            newQ.truncate(keep);
+            newQ.extend(ritz_vectors(&Q, U, &kept[newQ.len()..]));
+            let newMQ = ritz_vectors(&MQ, U, &kept);
+            let newW = ritz_vectors(&W, U, &kept);
             // Next block: the Krylov continuation, Op applied to the newest
             // block, M-orthogonalised against the whole old basis (which
             // contains the kept Ritz vectors). This is the block residual
