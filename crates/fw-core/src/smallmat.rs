@@ -5,7 +5,8 @@
 //! ([`Split`]) that the caller owns, so that a Newton run evaluates T(z)
 //! without allocating. A block of right-hand sides is stored with each
 //! row's entries contiguous: every elimination step and every product
-//! term is one vector operation over the 2R inputs.
+//! term is one vector operation over the block's columns (the 2R inputs
+//! of T(z) and G(z), the R outputs of the strip solves).
 //!
 //! The vector kernels are generic over the instruction set (pulp, faer's
 //! SIMD layer: the caller dispatches once per evaluation, AVX2 with FMA
