@@ -81,10 +81,8 @@ pub struct LatticeTransfer {
     z_stride: usize,
     /// `F₊J_1` per strip (R × n_s): the first wake element's output.
     FJ1: Mat<f64>,
-    /// `S X` (n_s × 2R).
-    SX: Mat<f64>,
-    /// `S X` row-major (row s, the 2R inputs, at `s · 2R`).
-    SX_rows: Vec<f64>,
+    /// `S X` (n_s × 2R), row-major: row s, the 2R inputs, at `s · 2R`.
+    SX: Vec<f64>,
     /// `F₊X` (R × 2R).
     PXp: Mat<f64>,
     /// `F₋X` (R × 2R).
@@ -385,8 +383,7 @@ impl LatticeTransfer {
             z_rows: ns + R,
             z_stride,
             FJ1,
-            SX_rows: row_major(&SX),
-            SX,
+            SX: row_major(&SX),
             PXp: Fp * &X,
             PXm: Fm * &X,
             D0: &sys.F_next * &MaBin + &sys.F_prev * &Bin,
@@ -408,6 +405,7 @@ impl LatticeTransfer {
         let R = T.ncols();
         let TT = modal_pair(T);
         let Tt = T.transpose();
+        let sx = Mat::<f64>::from_fn(ns, 2 * N, |i, j| self.SX[i * 2 * N + j]);
         let (rows, stride) = (self.z_rows, self.z_stride);
         let part = |r0: usize, nr: usize| {
             Mat::<f64>::from_fn(nr, self.n_wake, |i, e| self.Z[e * stride + r0 + i])
@@ -425,8 +423,7 @@ impl LatticeTransfer {
             z_rows: ns + R,
             z_stride,
             FJ1: Tt * &self.FJ1,
-            SX_rows: row_major(&(&self.SX * &TT)),
-            SX: &self.SX * &TT,
+            SX: row_major(&(sx * &TT)),
             PXp: Tt * &self.PXp * &TT,
             PXm: Tt * &self.PXm * &TT,
             D0: Tt * &self.D0 * &TT,
@@ -552,7 +549,7 @@ impl LatticeTransfer {
                 gdi[j] = 0.0;
             }
             for s in 0..ns {
-                let sx = &self.SX_rows[s * m..(s + 1) * m];
+                let sx = &self.SX[s * m..(s + 1) * m];
                 smallmat::caxpy_real(simd, gr, gi, sx, w.At.get(s * R + i));
                 smallmat::caxpy_real(simd, gdr, gdi, sx, w.Bt.get(s * R + i));
             }

@@ -520,41 +520,24 @@ impl<'a> Condensed<'a> {
     /// `|δz| = 1 / |tr(T(1)⁻¹ T'(1))|` (`d ln det T/dz = tr(T⁻¹T')`, the
     /// pole of the nearest root dominating within |δz| ≪ 1).
     pub fn divergent(&self) -> Result<bool> {
-        /// T(1) factored in the workspace: whether its determinant is
-        /// positive (T(1) is real: the product of U's diagonal and the
-        /// pivots' parity), finite, and `tr(T(1)⁻¹ T'(1))` when positive.
-        struct AtOne<'c, 'a, 'w>(&'c Condensed<'a>, &'w mut NewtonWork);
-        impl pulp::WithSimd for AtOne<'_, '_, '_> {
-            type Output = (bool, bool, c64);
-            #[inline(always)]
-            fn with_simd<S: pulp::Simd>(self, simd: S) -> (bool, bool, c64) {
-                let AtOne(sys, w) = self;
-                let n = sys.n;
-                sys.t_into(simd, c64::new(1.0, 0.0), w);
-                smallmat::lu_in_place(simd, &mut w.T, n, &mut w.perm);
-                let zero = c64::new(0.0, 0.0);
-                let mut negative = false;
-                for (k, &p) in w.perm.iter().enumerate() {
-                    let u = w.T.re[k * n + k];
-                    if u == 0.0 {
-                        // det T(1) = 0 (the later factors are not finite).
-                        return (false, true, zero);
-                    }
-                    if !u.is_finite() {
-                        return (false, false, zero);
-                    }
-                    negative ^= (u < 0.0) ^ (p != k);
-                }
-                if negative {
-                    return (false, true, zero);
-                }
-                smallmat::lu_solve(simd, &w.T, n, &w.perm, &mut w.Td);
-                let tr = (0..n).map(|i| w.Td.get(i * n + i)).sum();
-                (true, true, tr)
-            }
-        }
+        // T(1) (λ = 0) factored in the workspace, with tr(T(1)⁻¹ T'(1)).
         let mut w = self.work();
-        let (positive, finite, tr) = pulp::Arch::new().dispatch(AtOne(self, &mut w));
+        let tr = self.log_derivative(c64::new(0.0, 0.0), &mut w) / self.coupling.dt;
+        // T(1) is real: the sign of det T(1) is that of U's diagonal times
+        // the pivots' parity; a zero pivot (det T(1) = 0) leaves the later
+        // factors non-finite.
+        let n = self.n;
+        let (mut negative, mut zero, mut finite) = (false, false, true);
+        for (k, &p) in w.perm.iter().enumerate() {
+            let u = w.T.re[k * n + k];
+            if u == 0.0 {
+                zero = true;
+                break;
+            }
+            finite &= u.is_finite();
+            negative ^= (u < 0.0) ^ (p != k);
+        }
+        let positive = !(zero || negative);
         if !finite {
             return Err(Error::Numerical {
                 what: format!(
