@@ -94,9 +94,10 @@ pub struct LatticeTransfer {
 }
 
 /// Columns of [`LatticeTransfer`]'s Z are padded to a multiple of this
-/// many entries, the widest SIMD register in f64 lanes, so that
+/// many entries, the f64 lanes of the widest instruction set the dispatch
+/// uses (AVX2: pulp's `x86-v3` feature; `x86-v4` would need 8), so that
 /// [`StripSums`] needs no tail.
-const LANE_PAD: usize = 8;
+const LANE_PAD: usize = 4;
 
 /// `[a; b]` (same column count) as one column-major array with `stride`
 /// entries per column (zero padding).
@@ -120,6 +121,17 @@ fn row_major(m: &Mat<f64>) -> Vec<f64> {
         .flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)]))
         .collect()
 }
+
+/// Entries per row of the strip solves' n_s × R blocks
+/// ([`TransferWork`]): R rounded up to a multiple of [`OUTPUT_PAD`], so
+/// that every elimination step over the R outputs is whole SIMD vectors
+/// (no scalar tail).
+fn output_width(R: usize) -> usize {
+    R.next_multiple_of(OUTPUT_PAD)
+}
+
+/// The same padding for the outputs ([`LANE_PAD`]).
+const OUTPUT_PAD: usize = LANE_PAD;
 
 /// `z_rows` rounded up to a multiple of [`LANE_PAD`].
 fn padded(z_rows: usize) -> usize {
@@ -173,6 +185,7 @@ impl pulp::WithSimd for StripSums<'_> {
             coef,
             out,
         } = self;
+        debug_assert_eq!(stride % (size_of::<S::f64s>() / size_of::<f64>()), 0);
         let (chunks, _) = S::as_simd_f64s(&cols[..coef.len() * stride]);
         let (outc, _) = S::as_mut_simd_f64s(&mut out[..4 * stride]);
         let per_col = outc.len() / 4;
@@ -449,8 +462,8 @@ impl LatticeTransfer {
             Vd: Split::zeros(self.z_rows * ns),
             Ct: Split::zeros(ns * ns),
             perm: vec![0; ns],
-            At: Split::zeros(ns * R),
-            Bt: Split::zeros(ns * R),
+            At: Split::zeros(ns * output_width(R)),
+            Bt: Split::zeros(ns * output_width(R)),
         }
     }
 
@@ -509,6 +522,7 @@ impl LatticeTransfer {
         // Cᵀ = I + (S V)ᵀ from the right: n_s × R blocks, row-major, one
         // vector operation over the R outputs per elimination step.
         let m = 2 * R;
+        let Rw = output_width(R);
         let omz = one - z;
         for i in 0..ns {
             let row = i * ns..(i + 1) * ns;
@@ -517,18 +531,18 @@ impl LatticeTransfer {
             w.Ct.re[i * ns + i] += 1.0;
             for r in 0..R {
                 let (f, v) = (self.FJ1[(r, i)], i * rows + ns + r);
-                w.At.set(i * R + r, omz * f + w.V.get(v));
-                w.Bt.set(i * R + r, w.Vd.get(v) - f);
+                w.At.set(i * Rw + r, omz * f + w.V.get(v));
+                w.Bt.set(i * Rw + r, w.Vd.get(v) - f);
             }
         }
         smallmat::lu_in_place(simd, &mut w.Ct, ns, &mut w.perm);
         smallmat::lu_solve(simd, &w.Ct, ns, &w.perm, &mut w.At);
         // B′ᵀ = A′ᵀ − (S V′)ᵀ Ãᵀ: row s less Σ_k (S V′)_{k s} Ãᵀ_k.
         for s in 0..ns {
-            let b = s * R..(s + 1) * R;
+            let b = s * Rw..(s + 1) * Rw;
             let (br, bi) = (&mut w.Bt.re[b.clone()], &mut w.Bt.im[b]);
             for k in 0..ns {
-                let a = k * R..(k + 1) * R;
+                let a = k * Rw..(k + 1) * Rw;
                 let svd = w.Vd.get(s * rows + k);
                 smallmat::caxpy(simd, br, bi, &w.At.re[a.clone()], &w.At.im[a], svd);
             }
@@ -550,8 +564,8 @@ impl LatticeTransfer {
             }
             for s in 0..ns {
                 let sx = &self.SX[s * m..(s + 1) * m];
-                smallmat::caxpy_real(simd, gr, gi, sx, w.At.get(s * R + i));
-                smallmat::caxpy_real(simd, gdr, gdi, sx, w.Bt.get(s * R + i));
+                smallmat::caxpy_real(simd, gr, gi, sx, w.At.get(s * Rw + i));
+                smallmat::caxpy_real(simd, gdr, gdi, sx, w.Bt.get(s * Rw + i));
             }
         }
     }
@@ -595,9 +609,11 @@ pub(crate) struct TransferWork {
     /// `Cᵀ = I + (S V)ᵀ` (n_s × n_s, row-major), then its LU factors.
     Ct: Split,
     perm: Vec<usize>,
-    /// `Aᵀ`, then `Ãᵀ = C⁻ᵀ Aᵀ` (n_s × R, row-major), `A = zF₊V + F₋V`.
+    /// `Aᵀ`, then `Ãᵀ = C⁻ᵀ Aᵀ` (n_s × R, row-major with
+    /// [`output_width`] entries per row, the padding zero throughout: the
+    /// solves and the update act column by column), `A = zF₊V + F₋V`.
     At: Split,
-    /// `B′ᵀ = A′ᵀ − (S V′)ᵀ Ãᵀ`, then `C⁻ᵀ B′ᵀ` (n_s × R, row-major).
+    /// `B′ᵀ = A′ᵀ − (S V′)ᵀ Ãᵀ`, then `C⁻ᵀ B′ᵀ` (n_s × R, stored as `At`).
     Bt: Split,
 }
 

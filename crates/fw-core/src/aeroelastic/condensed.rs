@@ -390,13 +390,20 @@ impl<'a> Condensed<'a> {
     /// Newton from `guess` [1/s]; `None` if it does not converge (the
     /// caller then shortens its continuation step).
     pub fn newton(&self, guess: c64) -> Result<Option<BranchRoot>> {
-        self.newton_deflated(guess, &[], 10.0 * (guess.norm() + 1.0))
+        self.newton_deflated(guess, &[], newton_radius(guess))
     }
 
-    /// Newton from each guess, in parallel over the guesses (rayon).
+    /// Newton from each guess, in parallel over the guesses (rayon; one
+    /// scratch space per task, every evaluation overwrites it whole).
     pub fn newton_all(&self, guesses: &[c64]) -> Result<Vec<Option<BranchRoot>>> {
         use rayon::prelude::*;
-        guesses.par_iter().map(|&g| self.newton(g)).collect()
+        guesses
+            .par_iter()
+            .map_init(
+                || self.work(),
+                |w, &g| self.newton_in(g, &[], newton_radius(g), w),
+            )
+            .collect()
     }
 
     /// A root other than `found` (and its conjugate) by deflated Newton
@@ -416,13 +423,23 @@ impl<'a> Condensed<'a> {
         deflate: &[c64],
         radius: f64,
     ) -> Result<Option<BranchRoot>> {
+        self.newton_in(guess, deflate, radius, &mut self.work())
+    }
+
+    /// [`Condensed::newton_deflated`] in the scratch space `w`.
+    fn newton_in(
+        &self,
+        guess: c64,
+        deflate: &[c64],
+        radius: f64,
+        w: &mut NewtonWork,
+    ) -> Result<Option<BranchRoot>> {
         let dt = self.coupling.dt;
         let mut lam = guess;
         let one = c64::new(1.0, 0.0);
-        let mut w = self.work();
         let mut last_step = f64::INFINITY;
         for it in 1..=MAX_ITERATIONS {
-            let mut dlog = self.log_derivative(lam, &mut w);
+            let mut dlog = self.log_derivative(lam, w);
             for &l in deflate {
                 dlog -= one / (lam - l);
                 if l.im != 0.0 {
@@ -432,7 +449,7 @@ impl<'a> Condensed<'a> {
             let d = one / dlog;
             if !(d.re.is_finite() && d.im.is_finite()) {
                 // T exactly singular: λ is a root to working precision.
-                return self.finish(lam, it).map(Some);
+                return self.finish(lam, it, w).map(Some);
             }
             lam -= d;
             if (lam - guess).norm() > radius {
@@ -472,7 +489,7 @@ impl<'a> Condensed<'a> {
                         iterations: it,
                     }));
                 }
-                return self.finish(lam, it).map(Some);
+                return self.finish(lam, it, w).map(Some);
             }
         }
         Ok(None)
@@ -485,13 +502,12 @@ impl<'a> Condensed<'a> {
     }
 
     /// Null vectors and the error bound at a converged root.
-    fn finish(&self, lambda: c64, iterations: usize) -> Result<BranchRoot> {
+    fn finish(&self, lambda: c64, iterations: usize, w: &mut NewtonWork) -> Result<BranchRoot> {
         let n = self.n;
         let mut lam = lambda;
-        let mut w = self.work();
         for attempt in 0..3 {
             // The LU of T(z) (the log-derivative's trace is not needed).
-            self.log_derivative(lam, &mut w);
+            self.log_derivative(lam, w);
             if let Some((v, u)) = null_vectors(&w.T, &w.perm, n) {
                 return Ok(BranchRoot {
                     lambda,
@@ -636,6 +652,12 @@ impl<'a> Condensed<'a> {
         }
         Ok((w <= 0.0).then_some(-w as usize))
     }
+}
+
+/// How far [1/s] an undeflated Newton run may move from its guess before
+/// it counts as failed: ten times `|guess| + 1`.
+fn newton_radius(guess: c64) -> f64 {
+    10.0 * (guess.norm() + 1.0)
 }
 
 /// Largest angular step [rad] of [`Condensed::roots_outside_unit_circle`]
