@@ -597,7 +597,7 @@ impl LatticeTransfer {
 
 /// Scratch space of [`LatticeTransfer::transfer_simd`] (the wake sums, the
 /// strip system and its solutions, split complex), made once
-/// per Newton run by [`LatticeTransfer::work`].
+/// per Newton workspace by [`LatticeTransfer::work`].
 pub(crate) struct TransferWork {
     coef: Vec<[f64; 4]>,
     out: Vec<f64>,

@@ -180,7 +180,8 @@ pub struct Condensed<'a> {
     x: Vec<f64>,
 }
 
-/// Scratch space of one Newton run (no allocation per evaluation): the
+/// Scratch space of Newton runs (one per run, or per rayon task of
+/// [`Condensed::newton_all`]; each evaluation overwrites it whole): the
 /// transfer function's, G and G′ (R × 2R), T and T′ (2R × 2R, T then its
 /// LU factors with the pivots `perm`), split complex, row-major.
 struct NewtonWork {
