@@ -122,20 +122,12 @@ fn row_major(m: &Mat<f64>) -> Vec<f64> {
         .collect()
 }
 
-/// Entries per row of the strip solves' n_s × R blocks
-/// ([`TransferWork`]): R rounded up to a multiple of [`OUTPUT_PAD`], so
-/// that every elimination step over the R outputs is whole SIMD vectors
-/// (no scalar tail).
-fn output_width(R: usize) -> usize {
-    R.next_multiple_of(OUTPUT_PAD)
-}
-
-/// The same padding for the outputs ([`LANE_PAD`]).
-const OUTPUT_PAD: usize = LANE_PAD;
-
-/// `z_rows` rounded up to a multiple of [`LANE_PAD`].
-fn padded(z_rows: usize) -> usize {
-    z_rows.div_ceil(LANE_PAD) * LANE_PAD
+/// `n` rounded up to a multiple of [`LANE_PAD`]: the entries per column
+/// of Z (n = z_rows), and per row of the strip solves' n_s × R blocks
+/// ([`TransferWork`], n = R), so that every elimination step over the R
+/// outputs is whole SIMD vectors (no scalar tail).
+fn padded(n: usize) -> usize {
+    n.next_multiple_of(LANE_PAD)
 }
 
 /// The output rows W of the wake columns (module doc): from `F₊J`, `F₋J`
@@ -462,8 +454,8 @@ impl LatticeTransfer {
             Vd: Split::zeros(self.z_rows * ns),
             Ct: Split::zeros(ns * ns),
             perm: vec![0; ns],
-            At: Split::zeros(ns * output_width(R)),
-            Bt: Split::zeros(ns * output_width(R)),
+            At: Split::zeros(ns * padded(R)),
+            Bt: Split::zeros(ns * padded(R)),
         }
     }
 
@@ -522,7 +514,7 @@ impl LatticeTransfer {
         // Cᵀ = I + (S V)ᵀ from the right: n_s × R blocks, row-major, one
         // vector operation over the R outputs per elimination step.
         let m = 2 * R;
-        let Rw = output_width(R);
+        let Rw = padded(R);
         let omz = one - z;
         for i in 0..ns {
             let row = i * ns..(i + 1) * ns;
@@ -610,7 +602,7 @@ pub(crate) struct TransferWork {
     Ct: Split,
     perm: Vec<usize>,
     /// `Aᵀ`, then `Ãᵀ = C⁻ᵀ Aᵀ` (n_s × R, row-major with
-    /// [`output_width`] entries per row, the padding zero throughout: the
+    /// [`padded`]`(R)` entries per row, the padding zero throughout: the
     /// solves and the update act column by column), `A = zF₊V + F₋V`.
     At: Split,
     /// `B′ᵀ = A′ᵀ − (S V′)ᵀ Ãᵀ`, then `C⁻ᵀ B′ᵀ` (n_s × R, stored as `At`).
