@@ -6,7 +6,9 @@
 //!
 //! Same branches, flutter/divergence refinement and output as the dense
 //! sweep. A continuation step predicts each branch root by the secant,
-//! converges it by Newton and is accepted only if
+//! converges it by Newton (started from the quadratic through the last
+//! three points where the branch is complex, lightly damped and smooth,
+//! [`Trend::starts`]) and is accepted only if
 //!
 //! 1. Newton converged for every branch,
 //! 2. `|λ₁ − prediction| ≤ max_jump · (|λ₀| + 1)` ([`TrackParams::max_jump`]),
@@ -332,9 +334,117 @@ fn accept(
     Ok(Some(State { lam, vec }))
 }
 
+/// How the branch roots moved over the last continuation steps: the
+/// secant slopes `(λ₀ − λ₋₁)/h₋₁` [1/s per unit of the parameter] and,
+/// where a branch moved smoothly, the second divided differences
+/// `(slope − slope₋₁)/(h₋₁ + h₋₂)` [1/s per unit²].
+#[derive(Clone, Debug)]
+struct Trend {
+    /// Whether Newton may start from the quadratic prediction (along the
+    /// speed; the density homotopy keeps the secant: at ρ = 1e3 kg/m³ a
+    /// quadratic start there led a heavily damped branch to another root).
+    quadratic: bool,
+    /// Secant slope per branch (zero before the first step).
+    slope: Vec<c64>,
+    /// Second divided difference per branch, where the branch was complex
+    /// and lightly damped at the three points it comes from.
+    curve: Vec<Option<c64>>,
+    /// The last step's length `h₋₁` (zero before the first step: the
+    /// slopes are then no secants).
+    span: f64,
+    /// Whether the branch was complex and lightly damped at both ends of
+    /// the last step.
+    smooth: Vec<bool>,
+}
+
+impl Trend {
+    /// No step taken yet: the prediction is the last root itself.
+    fn at_rest(branches: usize, quadratic: bool) -> Self {
+        Trend {
+            quadratic,
+            slope: vec![c64::new(0.0, 0.0); branches],
+            curve: vec![None; branches],
+            span: 0.0,
+            smooth: vec![false; branches],
+        }
+    }
+
+    /// The trend after the step `old → new` of length `h`.
+    fn after(&self, old: &[c64], new: &[c64], h: f64) -> Self {
+        let slope: Vec<c64> = new.iter().zip(old).map(|(a, b)| (a - b) / h).collect();
+        let smooth: Vec<bool> = new
+            .iter()
+            .zip(old)
+            .map(|(&a, &b)| smooth_root(a) && smooth_root(b))
+            .collect();
+        let curve = (0..slope.len())
+            .map(|b| {
+                (self.span > 0.0 && self.smooth[b] && smooth[b])
+                    .then(|| (slope[b] - self.slope[b]) / (h + self.span))
+            })
+            .collect();
+        Trend {
+            quadratic: self.quadratic,
+            slope,
+            curve,
+            span: h,
+            smooth,
+        }
+    }
+
+    /// The secant predictions `λ₀ + slope·h` at a step of length `h` from
+    /// the roots `lam`.
+    fn secant(&self, lam: &[c64], h: f64) -> Vec<c64> {
+        lam.iter()
+            .zip(&self.slope)
+            .map(|(l, s)| l + s * h)
+            .collect()
+    }
+
+    /// Newton's starting points for that step: the quadratic through the
+    /// last three points, `λ₀ + slope·h + curve·h(h + h₋₁)` (Newton's
+    /// divided-difference form), where its curvature term is at most
+    /// [`QUADRATIC_TRUST`] of the secant's increment; the secant
+    /// prediction `pred` elsewhere (near a meeting on the real axis the
+    /// roots move as a square root of the parameter, and the quadratic
+    /// overshoots) and everywhere unless [`Trend::quadratic`].
+    fn starts(&self, pred: &[c64], h: f64) -> Vec<c64> {
+        if !self.quadratic {
+            return pred.to_vec();
+        }
+        pred.iter()
+            .enumerate()
+            .map(|(b, &l)| match self.curve[b] {
+                Some(c) => {
+                    let q = c * (h * (h + self.span));
+                    if q.norm() <= QUADRATIC_TRUST * (self.slope[b] * h).norm() {
+                        l + q
+                    } else {
+                        l
+                    }
+                }
+                None => l,
+            })
+            .collect()
+    }
+}
+
+/// Largest ratio of the quadratic term to the secant's increment at which
+/// Newton starts from the quadratic prediction ([`Trend::starts`]).
+const QUADRATIC_TRUST: f64 = 0.25;
+
+/// Whether a root is complex and lightly damped (`|Im λ| ≥ |Re λ|`, not
+/// [`near_real`]): a branch there moves smoothly with the parameter. A
+/// heavily damped or real root moves among the lattice's real lag roots,
+/// where a quadratic start reached other roots (θ_B = 89.99°).
+fn smooth_root(l: c64) -> bool {
+    l.im != 0.0 && !near_real(l)
+}
+
 /// One continuation step of every branch from `t0` to `t1` (speed, or air
 /// fraction during the start-up homotopy); returns the new state and the
-/// secant slopes.
+/// new trend. The acceptance tests measure from the secant prediction;
+/// Newton starts from [`Trend::starts`].
 #[allow(clippy::too_many_arguments)]
 fn step(
     solve: &SolveAt<'_>,
@@ -342,18 +452,18 @@ fn step(
     partner: &Partner<'_>,
     t0: f64,
     old: &State,
-    slope: &[c64],
+    trend: &Trend,
     t1: f64,
     p: &TrackParams,
     along_speed: bool,
     depth: usize,
     evals: &mut usize,
-) -> Result<(State, Vec<c64>)> {
+) -> Result<(State, Trend)> {
     let h = t1 - t0;
-    let pred: Vec<c64> = old.lam.iter().zip(slope).map(|(l, s)| l + s * h).collect();
+    let pred = trend.secant(&old.lam, h);
     let scale: Vec<f64> = old.lam.iter().map(|l| l.norm() + 1.0).collect();
     *evals += 1;
-    let sol = solve(t1, &pred)?;
+    let sol = solve(t1, &trend.starts(&pred, h))?;
     let near = |b: usize, found: c64, radius: f64| partner(t1, pred[b], found, radius);
     let back = |g: &[c64]| solve(t0, g);
     let new = match accept(&pred, &scale, old, &sol, p, &near, &back, along_speed)? {
@@ -366,7 +476,7 @@ fn step(
                 partner,
                 t0,
                 old,
-                slope,
+                trend,
                 tm,
                 p,
                 along_speed,
@@ -407,13 +517,8 @@ fn step(
             with_vectors(solve, t1, &roots, &pick, old)?
         }
     };
-    let s1 = new
-        .lam
-        .iter()
-        .zip(&old.lam)
-        .map(|(a, b)| (a - b) / h)
-        .collect();
-    Ok((new, s1))
+    let next = trend.after(&old.lam, &new.lam, h);
+    Ok((new, next))
 }
 
 /// The state of the dense assignment `pick` of `roots`, with null vectors
@@ -619,7 +724,7 @@ pub fn sweep_continued(
     let by_air = |a: f64, g: &[c64]| recent.at(u0, a)?.newton_all(g);
     let dense_air = |a: f64, g: &[c64], w: &[f64], l: bool| solver.assign_near(u0, a, g, w, l);
     let partner_air = |a: f64, g: c64, f: c64, rad: f64| recent.at(u0, a)?.neighbour(g, f, rad);
-    let mut slope = vec![c64::new(0.0, 0.0); nb];
+    let mut trend = Trend::at_rest(nb, false);
     let n_air = 8;
     for j in 1..=n_air {
         let (a0, a1) = ((j - 1) as f64 / n_air as f64, j as f64 / n_air as f64);
@@ -629,7 +734,7 @@ pub fn sweep_continued(
             &partner_air,
             a0,
             &state,
-            &slope,
+            &trend,
             a1,
             params,
             false,
@@ -637,12 +742,12 @@ pub fn sweep_continued(
             &mut evals,
         )?;
         state = s1;
-        slope = sl;
+        trend = sl;
     }
     let by_speed = |u: f64, g: &[c64]| recent.at(u, 1.0)?.newton_all(g);
     let dense_speed = |u: f64, g: &[c64], w: &[f64], l: bool| solver.assign_near(u, 1.0, g, w, l);
     let partner_speed = |u: f64, g: c64, f: c64, rad: f64| recent.at(u, 1.0)?.neighbour(g, f, rad);
-    let mut slope = vec![c64::new(0.0, 0.0); nb];
+    let mut trend = Trend::at_rest(nb, true);
     let mut history = vec![state.lam.clone()];
     // Divergent: det T(1) < 0, an odd number of real roots beyond z = 1 —
     // a real root has crossed z = 1 (λ = 0), the static stiffness is
@@ -663,7 +768,7 @@ pub fn sweep_continued(
                     &partner_speed,
                     speeds[k - 1],
                     &state,
-                    &slope,
+                    &trend,
                     speeds[k],
                     params,
                     true,
@@ -681,7 +786,7 @@ pub fn sweep_continued(
         );
         let (s1, sl) = stepped?;
         state = s1;
-        slope = sl;
+        trend = sl;
         history.push(state.lam.clone());
         if divergent? {
             first_divergent = Some(k);
@@ -755,4 +860,85 @@ pub fn sweep_continued(
     )?;
     r.critical = lowest_critical(r.critical, untracked);
     Ok(r)
+}
+
+#[cfg(test)]
+mod trend_tests {
+    use super::*;
+
+    /// The roots `λ(t) = a + b t + c t²` of three branches at `t`.
+    fn path(t: f64) -> Vec<c64> {
+        let q = |a: c64, b: c64, c: c64| a + b * t + c * (t * t);
+        vec![
+            q(
+                c64::new(-1.0, 60.0),
+                c64::new(-0.3, 0.8),
+                c64::new(0.02, -0.05),
+            ),
+            // Heavily damped: secant only.
+            q(
+                c64::new(-30.0, 20.0),
+                c64::new(-1.0, 0.2),
+                c64::new(0.01, 0.0),
+            ),
+            // Real: secant only.
+            q(
+                c64::new(-25.0, 0.0),
+                c64::new(-1.0, 0.0),
+                c64::new(0.01, 0.0),
+            ),
+        ]
+    }
+
+    /// The trend after the steps through `ts`.
+    fn walk(ts: &[f64], quadratic: bool) -> Trend {
+        let mut trend = Trend::at_rest(3, quadratic);
+        for w in ts.windows(2) {
+            trend = trend.after(&path(w[0]), &path(w[1]), w[1] - w[0]);
+        }
+        trend
+    }
+
+    #[test]
+    fn quadratic_start_is_exact_on_a_parabola_where_the_branch_is_smooth() {
+        // Unequal steps (a bisected step followed by a whole one).
+        let ts = [5.0, 5.125, 5.25, 5.5];
+        let trend = walk(&ts, true);
+        let h = 0.25;
+        let pred = trend.secant(&path(5.5), h);
+        let starts = trend.starts(&pred, h);
+        let exact = path(5.75);
+        assert!((starts[0] - exact[0]).norm() < 1e-12 * exact[0].norm());
+        assert!((pred[0] - exact[0]).norm() > 1e-4);
+        // The heavily damped and the real branch start from the secant.
+        assert_eq!(starts[1], pred[1]);
+        assert_eq!(starts[2], pred[2]);
+    }
+
+    #[test]
+    fn no_quadratic_before_two_steps_nor_in_the_homotopy() {
+        let one = walk(&[5.0, 5.25], true);
+        let pred = one.secant(&path(5.25), 0.25);
+        assert_eq!(one.starts(&pred, 0.25), pred);
+        let homotopy = walk(&[5.0, 5.25, 5.5], false);
+        let pred = homotopy.secant(&path(5.5), 0.25);
+        assert_eq!(homotopy.starts(&pred, 0.25), pred);
+    }
+
+    #[test]
+    fn large_curvature_falls_back_to_the_secant() {
+        // A pair meeting on the real axis at t = 1, λ = −0.1 + 10i·sqrt(1 − t),
+        // and a step that passes the meeting.
+        let meet = |t: f64| vec![c64::new(-0.1, 10.0 * (1.0 - t).sqrt())];
+        let mut trend = Trend::at_rest(1, true);
+        let ts = [0.96, 0.98, 0.99];
+        for w in ts.windows(2) {
+            trend = trend.after(&meet(w[0]), &meet(w[1]), w[1] - w[0]);
+        }
+        let h = 0.02;
+        let pred = trend.secant(&meet(0.99), h);
+        let q = trend.curve[0].unwrap() * (h * (h + trend.span));
+        assert!(q.norm() > QUADRATIC_TRUST * (trend.slope[0] * h).norm());
+        assert_eq!(trend.starts(&pred, h), pred);
+    }
 }
