@@ -38,13 +38,13 @@ fn bench(c: &mut Criterion) {
         density: 1.225,
         scheme: Scheme::Exact,
     };
-    let fast = FastOrder {
-        aero: model.transfer.as_ref().unwrap(),
-        dense: &model.lattice,
-        structure: &model.structure,
-        density: 1.225,
-        scheme: Scheme::Exact,
-    };
+    let fast = FastOrder::new(
+        model.transfer.as_ref().unwrap(),
+        &model.lattice,
+        &model.structure,
+        1.225,
+        Scheme::Exact,
+    );
     // Branch roots at 19.75 m/s as the Newton guesses at 20 m/s (one grid step).
     let sweep = pipeline::sweep_model(
         &model,

@@ -71,13 +71,7 @@ fn contour_roots_match_dense_eigenvalues() {
     }
     // The continuation's choice: predictions, the distance to the root
     // Newton finds from each (as at the deepest bisection level).
-    let solver = FastOrder {
-        aero: exact,
-        dense: &model.lattice,
-        structure: &model.structure,
-        density: rho,
-        scheme: Scheme::Exact,
-    };
+    let solver = FastOrder::new(exact, &model.lattice, &model.structure, rho, Scheme::Exact);
     let newton = solver.newton_roots(speed, air, &centers).unwrap();
     let within: Vec<f64> = newton
         .iter()

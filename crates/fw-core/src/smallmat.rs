@@ -249,27 +249,15 @@ pub(crate) fn lu_solve<S: Simd>(simd: S, lu: &Split, n: usize, perm: &[usize], b
     }
 }
 
-/// `A⁻¹ b` and `A⁻ᴴ b` for one vector b of n, from the factors of
-/// [`lu_in_place`] (`Aᴴ = Uᴴ Lᴴ P`); scalar (once per converged root).
-pub(crate) fn solve_both(lu: &Split, n: usize, perm: &[usize], b: &[c64]) -> (Vec<c64>, Vec<c64>) {
+/// `A⁻¹ b` for one vector b of n, from the factors of [`lu_in_place`];
+/// scalar (once per converged root).
+pub(crate) fn solve_one(lu: &Split, n: usize, perm: &[usize], b: &[c64]) -> Vec<c64> {
     let mut v = Split::zeros(n);
     for (k, x) in b.iter().enumerate() {
         v.set(k, *x);
     }
     lu_solve(pulp::Scalar, lu, n, perm, &mut v);
-    let mut u = b.to_vec();
-    for k in 0..n {
-        let s: c64 = (0..k).map(|i| lu.get(i * n + k).conj() * u[i]).sum();
-        u[k] = (u[k] - s) / lu.get(k * n + k).conj();
-    }
-    for k in (0..n).rev() {
-        let s: c64 = (k + 1..n).map(|i| lu.get(i * n + k).conj() * u[i]).sum();
-        u[k] -= s;
-    }
-    for (k, &p) in perm.iter().enumerate().rev() {
-        u.swap(k, p);
-    }
-    ((0..n).map(|k| v.get(k)).collect(), u)
+    (0..n).map(|k| v.get(k)).collect()
 }
 
 #[cfg(test)]
@@ -311,16 +299,13 @@ mod tests {
             assert!((b.get(k) - X[(k / n, k % n)]).norm() < 1e-13 * scale);
         }
         let b0: Vec<c64> = (0..n).map(|i| B[(i, 0)]).collect();
-        let (v, u) = solve_both(&a, n, &perm, &b0);
-        let mut w = B.subcols(0, 1).to_owned();
-        lu.solve_adjoint_in_place(w.as_mut());
+        let v = solve_one(&a, n, &perm, &b0);
         for i in 0..n {
             assert!((v[i] - X[(i, 0)]).norm() < 1e-13 * scale);
-            assert!((u[i] - w[(i, 0)]).norm() < 1e-13 * w.norm_l2());
         }
     }
 
-    /// LU, the solves and the adjoint solve agree with faer's dense
+    /// LU and the solves agree with faer's dense
     /// LU on a random complex matrix (a zero leading entry, so that the
     /// pivoting matters), scalar and with the running CPU's SIMD.
     #[test]

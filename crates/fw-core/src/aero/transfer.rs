@@ -459,6 +459,16 @@ impl LatticeTransfer {
         }
     }
 
+    /// Whether the scratch space `w` was made by [`LatticeTransfer::work`]
+    /// of a lattice of this one's sizes.
+    pub(crate) fn fits(&self, w: &TransferWork) -> bool {
+        let ns = self.strips.len();
+        w.perm.len() == ns
+            && w.out.len() == 4 * self.z_stride
+            && w.V.re.len() == self.z_rows * ns
+            && w.At.re.len() == ns * padded(self.D0.nrows())
+    }
+
     /// `G(z) = H(z) − D₀ − z D₁` and `dG/dz` into `G`, `Gd` (R × 2R each,
     /// row-major, from the inputs `(ν̇, Uν)` to the generalized forces
     /// per ρU, in step units; module doc), with the scratch `w` of

@@ -52,6 +52,9 @@
 //!   nearest root there — is on the divergence boundary and counts as
 //!   divergent: the static stiffness is singular.
 
+use std::ops::{Deref, DerefMut};
+use std::sync::{Mutex, PoisonError};
+
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
 
@@ -86,8 +89,6 @@ pub struct BranchRoot {
     pub lambda: c64,
     /// Right null vector v of T (structural state `(ν̇, ν)`, unit norm).
     pub right: Vec<c64>,
-    /// Left null vector u of T (`uᴴ T = 0`, unit norm).
-    pub left: Vec<c64>,
     /// Newton iterations used.
     pub iterations: usize,
 }
@@ -170,6 +171,8 @@ pub fn coupling(
 /// The condensed system at one speed: T(z) and T'(z).
 pub struct Condensed<'a> {
     lattice: &'a LatticeTransfer,
+    /// Where its Newton runs take their scratch spaces from.
+    pool: Pool<'a>,
     /// The structural blocks at this speed.
     pub coupling: Coupling,
     /// Rows of T, 2R.
@@ -178,6 +181,70 @@ pub struct Condensed<'a> {
     k: Vec<f64>,
     /// X_x (2R × 2R, row-major).
     x: Vec<f64>,
+}
+
+/// Newton scratch spaces kept for reuse by the condensed systems of one
+/// lattice at many speeds (a sweep's): a run takes one and gives it back
+/// when it ends. Every evaluation overwrites a scratch space whole, so
+/// which one a run gets does not change its result.
+#[derive(Default)]
+pub struct WorkPool {
+    spare: Mutex<Vec<NewtonWork>>,
+}
+
+impl WorkPool {
+    /// The spare scratch spaces (a panic elsewhere cannot leave them
+    /// inconsistent: each is pushed and popped whole).
+    fn spare(&self) -> std::sync::MutexGuard<'_, Vec<NewtonWork>> {
+        self.spare.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
+    /// Scratch spaces kept now.
+    pub fn spare_count(&self) -> usize {
+        self.spare().len()
+    }
+}
+
+/// A condensed system's own pool, or one shared by a sweep.
+enum Pool<'a> {
+    Own(WorkPool),
+    Shared(&'a WorkPool),
+}
+
+impl Pool<'_> {
+    fn get(&self) -> &WorkPool {
+        match self {
+            Pool::Own(p) => p,
+            Pool::Shared(p) => p,
+        }
+    }
+}
+
+/// A scratch space taken from a [`WorkPool`], given back on drop.
+struct Pooled<'p> {
+    work: Option<NewtonWork>,
+    pool: &'p WorkPool,
+}
+
+impl Deref for Pooled<'_> {
+    type Target = NewtonWork;
+    fn deref(&self) -> &NewtonWork {
+        self.work.as_ref().expect("taken until drop")
+    }
+}
+
+impl DerefMut for Pooled<'_> {
+    fn deref_mut(&mut self) -> &mut NewtonWork {
+        self.work.as_mut().expect("taken until drop")
+    }
+}
+
+impl Drop for Pooled<'_> {
+    fn drop(&mut self) {
+        if let Some(w) = self.work.take() {
+            self.pool.spare().push(w);
+        }
+    }
 }
 
 /// Scratch space of Newton runs (one per run, or per rayon task of
@@ -219,8 +286,18 @@ impl pulp::WithSimd for LogDerivative<'_, '_, '_> {
 
 impl<'a> Condensed<'a> {
     /// The condensed system of `lattice` at one speed, from its structural
-    /// blocks there ([`coupling`]).
+    /// blocks there ([`coupling`]), with scratch spaces of its own.
     pub fn new(lattice: &'a LatticeTransfer, coupling: Coupling) -> Self {
+        Self::build(lattice, coupling, Pool::Own(WorkPool::default()))
+    }
+
+    /// [`Condensed::new`] taking its scratch spaces from `pool` (shared by
+    /// the condensed systems of `lattice` at other speeds).
+    pub fn with_pool(lattice: &'a LatticeTransfer, coupling: Coupling, pool: &'a WorkPool) -> Self {
+        Self::build(lattice, coupling, Pool::Shared(pool))
+    }
+
+    fn build(lattice: &'a LatticeTransfer, coupling: Coupling, pool: Pool<'a>) -> Self {
         let row_major = |m: &Mat<f64>| -> Vec<f64> {
             (0..m.nrows())
                 .flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)]))
@@ -228,6 +305,7 @@ impl<'a> Condensed<'a> {
         };
         Condensed {
             lattice,
+            pool,
             n: coupling.Xx.nrows(),
             k: row_major(&coupling.K),
             x: row_major(&coupling.Xx),
@@ -235,7 +313,21 @@ impl<'a> Condensed<'a> {
         }
     }
 
-    fn work(&self) -> NewtonWork {
+    /// A scratch space from the pool (a new one if none there fits).
+    fn work(&self) -> Pooled<'_> {
+        let pool = self.pool.get();
+        let spare = pool.spare().pop();
+        let work = match spare {
+            Some(w) if w.perm.len() == self.n && self.lattice.fits(&w.transfer) => w,
+            _ => self.new_work(),
+        };
+        Pooled {
+            work: Some(work),
+            pool,
+        }
+    }
+
+    fn new_work(&self) -> NewtonWork {
         let (n, R) = (self.n, self.n / 2);
         NewtonWork {
             transfer: self.lattice.work(),
@@ -375,10 +467,9 @@ impl<'a> Condensed<'a> {
         })?;
         for u in mu {
             let guess = center + u * radius;
-            let Some(r) = self.newton_deflated(guess, &[], 2.0 * radius)? else {
+            let Some(l) = self.root_deflated(guess, &[], 2.0 * radius)? else {
                 continue;
             };
-            let l = r.lambda;
             let tiny = 1e-9 * (l.norm() + 1.0);
             if (l - center).norm() <= radius + tiny && !found.iter().any(|f| (f - l).norm() <= tiny)
             {
@@ -402,7 +493,7 @@ impl<'a> Condensed<'a> {
             .par_iter()
             .map_init(
                 || self.work(),
-                |w, &g| self.newton_in(g, &[], newton_radius(g), w),
+                |w, &g| self.newton_in(g, &[], newton_radius(g), true, w),
             )
             .collect()
     }
@@ -410,8 +501,13 @@ impl<'a> Condensed<'a> {
     /// A root other than `found` (and its conjugate) by deflated Newton
     /// from `guess`, within `radius` [1/s] of it.
     pub fn neighbour(&self, guess: c64, found: c64, radius: f64) -> Result<Option<c64>> {
+        self.root_deflated(guess, &[found], radius)
+    }
+
+    /// The root of [`Condensed::newton_deflated`] without its null vector.
+    fn root_deflated(&self, guess: c64, deflate: &[c64], radius: f64) -> Result<Option<c64>> {
         Ok(self
-            .newton_deflated(guess, &[found], radius)?
+            .newton_in(guess, deflate, radius, false, &mut self.work())?
             .map(|r| r.lambda))
     }
 
@@ -424,15 +520,17 @@ impl<'a> Condensed<'a> {
         deflate: &[c64],
         radius: f64,
     ) -> Result<Option<BranchRoot>> {
-        self.newton_in(guess, deflate, radius, &mut self.work())
+        self.newton_in(guess, deflate, radius, true, &mut self.work())
     }
 
-    /// [`Condensed::newton_deflated`] in the scratch space `w`.
+    /// [`Condensed::newton_deflated`] in the scratch space `w`; the null
+    /// vector only if `vectors` (`right` is empty otherwise).
     fn newton_in(
         &self,
         guess: c64,
         deflate: &[c64],
         radius: f64,
+        vectors: bool,
         w: &mut NewtonWork,
     ) -> Result<Option<BranchRoot>> {
         let dt = self.coupling.dt;
@@ -475,18 +573,22 @@ impl<'a> Condensed<'a> {
                 // The last factorisation is one Newton step from the root:
                 // one inverse-iteration step there gives the null vectors
                 // (conjugated with the root).
-                if let Some((v, u)) = null_vectors(&w.T, &w.perm, self.n) {
-                    let c = |x: Vec<c64>| {
-                        if conj {
-                            x.iter().map(|a| a.conj()).collect()
-                        } else {
-                            x
-                        }
+                if !vectors {
+                    return Ok(Some(BranchRoot {
+                        lambda: lam,
+                        right: Vec::new(),
+                        iterations: it,
+                    }));
+                }
+                if let Some(v) = null_vector(&w.T, &w.perm, self.n) {
+                    let right = if conj {
+                        v.iter().map(|a| a.conj()).collect()
+                    } else {
+                        v
                     };
                     return Ok(Some(BranchRoot {
                         lambda: lam,
-                        right: c(v),
-                        left: c(u),
+                        right,
                         iterations: it,
                     }));
                 }
@@ -502,18 +604,18 @@ impl<'a> Condensed<'a> {
         pulp::Arch::new().dispatch(LogDerivative { sys: self, lam, w })
     }
 
-    /// Null vectors and the error bound at a converged root.
+    /// The right null vector at a converged root, from a new factorisation
+    /// there.
     fn finish(&self, lambda: c64, iterations: usize, w: &mut NewtonWork) -> Result<BranchRoot> {
         let n = self.n;
         let mut lam = lambda;
         for attempt in 0..3 {
             // The LU of T(z) (the log-derivative's trace is not needed).
             self.log_derivative(lam, w);
-            if let Some((v, u)) = null_vectors(&w.T, &w.perm, n) {
+            if let Some(right) = null_vector(&w.T, &w.perm, n) {
                 return Ok(BranchRoot {
                     lambda,
-                    right: v,
-                    left: u,
+                    right,
                     iterations,
                 });
             }
@@ -679,25 +781,17 @@ pub const WINDING_MAX_EVALUATIONS: usize = 4000;
 /// (λ = (z − 1)/Δt).
 pub const STATIC_ROOT_TOLERANCE: f64 = 1e-11;
 
-/// Right and left null vectors (unit norm) of a nearly singular T from its
-/// LU factors `lu`, `perm` ([`smallmat::lu_in_place`]): one
-/// inverse-iteration step from a fixed generic vector (deterministic);
-/// `None` if the factorisation is exactly singular.
-fn null_vectors(lu: &Split, perm: &[usize], n: usize) -> Option<(Vec<c64>, Vec<c64>)> {
+/// The right null vector (unit norm) of a nearly singular T from its LU
+/// factors `lu`, `perm` ([`smallmat::lu_in_place`]): one inverse-iteration
+/// step from a fixed generic vector (deterministic); `None` if the
+/// factorisation is exactly singular.
+fn null_vector(lu: &Split, perm: &[usize], n: usize) -> Option<Vec<c64>> {
     let b: Vec<c64> = (0..n)
         .map(|i| c64::new(1.0, 0.3 * i as f64 / n as f64))
         .collect();
-    let (v, u) = smallmat::solve_both(lu, n, perm, &b);
-    let norm = |x: &[c64]| x.iter().map(|a| a.norm_sqr()).sum::<f64>().sqrt();
-    let (nv, nu) = (norm(&v), norm(&u));
-    if nv.is_finite() && nu.is_finite() && nv > 0.0 && nu > 0.0 {
-        Some((
-            v.iter().map(|a| a / nv).collect(),
-            u.iter().map(|a| a / nu).collect(),
-        ))
-    } else {
-        None
-    }
+    let v = smallmat::solve_one(lu, n, perm, &b);
+    let norm = v.iter().map(|a| a.norm_sqr()).sum::<f64>().sqrt();
+    (norm.is_finite() && norm > 0.0).then(|| v.iter().map(|a| a / norm).collect())
 }
 
 /// MAC of two complex vectors: `|aᴴb|² / (|a|² |b|²)` ∈ [0, 1].

@@ -51,7 +51,7 @@ use crate::aero::{DenseLattice, LatticeTransfer};
 use crate::report::SweepResult;
 
 use super::Solver;
-use super::condensed::{self, BranchRoot, Condensed, mac};
+use super::condensed::{self, BranchRoot, Condensed, WorkPool, mac};
 use super::crossings::{
     check_speeds, divergence_point, finish, flutter_points, least_unstable_frequency,
     lowest_critical, outside_count, static_branches, untracked_instability,
@@ -94,6 +94,30 @@ pub struct FastOrder<'a> {
     pub density: f64,
     /// Structural time discretisation.
     pub scheme: Scheme,
+    /// Newton scratch spaces shared by the condensed systems of every speed.
+    pool: WorkPool,
+}
+
+impl<'a> FastOrder<'a> {
+    /// The fast path's solver for a lattice (`aero`, `dense` its dense
+    /// form), a structure, air density ρ [kg/m³] and a structural time
+    /// discretisation.
+    pub fn new(
+        aero: &'a LatticeTransfer,
+        dense: &'a DenseLattice,
+        structure: &'a Structure,
+        density: f64,
+        scheme: Scheme,
+    ) -> Self {
+        FastOrder {
+            aero,
+            dense,
+            structure,
+            density,
+            scheme,
+            pool: WorkPool::default(),
+        }
+    }
 }
 
 impl FastOrder<'_> {
@@ -117,7 +141,7 @@ impl FastOrder<'_> {
             air * self.density,
             self.scheme,
         )?;
-        Ok(Condensed::new(self.aero, c))
+        Ok(Condensed::with_pool(self.aero, c, &self.pool))
     }
 
     /// The roots nearest each guess [1/s] at `speed` [m/s] with the air

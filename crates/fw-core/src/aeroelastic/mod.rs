@@ -116,13 +116,7 @@ pub fn sweep_fast(
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<SweepResult> {
     check_sweep("flow.speeds", structure, aero.panel_length, density, speeds)?;
-    let solver = FastOrder {
-        aero,
-        dense,
-        structure,
-        density,
-        scheme,
-    };
+    let solver = FastOrder::new(aero, dense, structure, density, scheme);
     let mut r = continuation::sweep_continued(
         &solver,
         speeds,

@@ -252,3 +252,48 @@ fn winding_count_matches_dense_map() {
         "{counts:?}"
     );
 }
+
+/// Condensed systems at several speeds that share one scratch pool give
+/// the roots and null vectors bit for bit of systems with scratch spaces
+/// of their own, in either order of use; the pool keeps the spaces the
+/// runs gave back (a consistency test of the reuse).
+#[test]
+fn shared_scratch_pool_changes_no_bit() {
+    let aero = LatticeTransfer::from_operator(&delay_line_operator()).unwrap();
+    let st = structure();
+    let guesses: Vec<c64> = structural_roots(&st)
+        .iter()
+        .map(|l| l * c64::new(1.0 + 1e-3, 1e-3))
+        .collect();
+    let pool = super::condensed::WorkPool::default();
+    let run = |speed: f64, shared: bool| {
+        let c = coupling(&aero, &st, speed, 1.2, Scheme::Exact).unwrap();
+        let t = if shared {
+            Condensed::with_pool(&aero, c, &pool)
+        } else {
+            Condensed::new(&aero, c)
+        };
+        let roots = t.newton_all(&guesses).unwrap();
+        let partner = t.neighbour(guesses[0], roots[0].as_ref().unwrap().lambda, 50.0);
+        (
+            roots
+                .into_iter()
+                .map(|r| {
+                    let r = r.expect("Newton converges");
+                    (r.lambda, r.right, r.iterations)
+                })
+                .collect::<Vec<_>>(),
+            partner.unwrap(),
+            t.divergent().unwrap(),
+        )
+    };
+    let speeds = [12.0, 20.0, 31.0];
+    let own: Vec<_> = speeds.iter().map(|&u| run(u, false)).collect();
+    let shared: Vec<_> = speeds.iter().map(|&u| run(u, true)).collect();
+    let reversed: Vec<_> = speeds.iter().rev().map(|&u| run(u, true)).collect();
+    for (k, o) in own.iter().enumerate() {
+        assert_eq!(*o, shared[k]);
+        assert_eq!(*o, reversed[speeds.len() - 1 - k]);
+    }
+    assert!(pool.spare_count() >= 1);
+}
