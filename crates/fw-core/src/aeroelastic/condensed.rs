@@ -248,7 +248,8 @@ impl Drop for Pooled<'_> {
 }
 
 /// Scratch space of Newton runs (one per run, or per rayon task of
-/// [`Condensed::newton_all`]; each evaluation overwrites it whole): the
+/// [`Condensed::newton_all`], taken from a [`WorkPool`]; each evaluation
+/// overwrites it whole): the
 /// transfer function's, G and G′ (R × 2R), T and T′ (2R × 2R, T then its
 /// LU factors with the pivots `perm`), split complex, row-major.
 struct NewtonWork {
