@@ -249,15 +249,48 @@ pub(crate) fn lu_solve<S: Simd>(simd: S, lu: &Split, n: usize, perm: &[usize], b
     }
 }
 
-/// `A⁻¹ b` for one vector b of n, from the factors of [`lu_in_place`];
-/// scalar (once per converged root).
+/// `A⁻¹ b` for one vector b of n, from the factors of [`lu_in_place`]:
+/// [`lu_solve`]'s steps on one column, written out in scalar arithmetic
+/// with the same operations in the same order as its scalar path (so the
+/// same bits), without its per-row set-up (once per converged root).
 pub(crate) fn solve_one(lu: &Split, n: usize, perm: &[usize], b: &[c64]) -> Vec<c64> {
-    let mut v = Split::zeros(n);
-    for (k, x) in b.iter().enumerate() {
-        v.set(k, *x);
+    let (mut yr, mut yi): (Vec<f64>, Vec<f64>) = b.iter().map(|x| (x.re, x.im)).unzip();
+    for (k, &p) in perm.iter().enumerate() {
+        if p != k {
+            yr.swap(k, p);
+            yi.swap(k, p);
+        }
     }
-    lu_solve(pulp::Scalar, lu, n, perm, &mut v);
-    (0..n).map(|k| v.get(k)).collect()
+    // y_i ← y_i − a y_k as `caxpy` forms it: re: a.im·x.im + (−a.re·x.re + y.re),
+    // im: −a.im·x.re + (−a.re·x.im + y.im).
+    let axpy = |yr: &mut f64, yi: &mut f64, xr: f64, xi: f64, a: c64| {
+        *yr = a.im * xi + (-a.re * xr + *yr);
+        *yi = -a.im * xr + (-a.re * xi + *yi);
+    };
+    for k in 0..n {
+        let (xr, xi) = (yr[k], yi[k]);
+        for i in k + 1..n {
+            let (r, m) = (&mut yr[i], &mut yi[i]);
+            axpy(r, m, xr, xi, lu.get(i * n + k));
+        }
+    }
+    let one = c64::new(1.0, 0.0);
+    for k in (0..n).rev() {
+        // y_k ← y_k / u_kk as `cscale` forms it.
+        let inv = one / lu.get(k * n + k);
+        let (r, m) = (yr[k], yi[k]);
+        yr[k] = -inv.im * m + inv.re * r;
+        yi[k] = inv.im * r + inv.re * m;
+        let (xr, xi) = (yr[k], yi[k]);
+        for i in 0..k {
+            let (r, m) = (&mut yr[i], &mut yi[i]);
+            axpy(r, m, xr, xi, lu.get(i * n + k));
+        }
+    }
+    yr.into_iter()
+        .zip(yi)
+        .map(|(r, m)| c64::new(r, m))
+        .collect()
 }
 
 #[cfg(test)]
@@ -300,8 +333,15 @@ mod tests {
         }
         let b0: Vec<c64> = (0..n).map(|i| B[(i, 0)]).collect();
         let v = solve_one(&a, n, &perm, &b0);
+        let mut col = Split::zeros(n);
+        for (i, x) in b0.iter().enumerate() {
+            col.set(i, *x);
+        }
+        lu_solve(pulp::Scalar, &a, n, &perm, &mut col);
         for i in 0..n {
             assert!((v[i] - X[(i, 0)]).norm() < 1e-13 * scale);
+            // The same bits as the scalar block solve on one column.
+            assert_eq!(v[i], col.get(i));
         }
     }
 
