@@ -186,8 +186,8 @@ impl pulp::WithSimd for StripSums<'_> {
         let mut i = 0;
         while i + 1 < per_col {
             let (mut a, mut b) = ([zero; 4], [zero; 4]);
-            for (k, c) in coef.iter().enumerate() {
-                let (x, y) = (chunks[k * per_col + i], chunks[k * per_col + i + 1]);
+            for (row, c) in chunks.chunks_exact(per_col).zip(coef) {
+                let (x, y) = (row[i], row[i + 1]);
                 for j in 0..4 {
                     let cj = simd.splat_f64s(c[j]);
                     a[j] = simd.mul_add_e_f64s(cj, x, a[j]);
@@ -202,8 +202,8 @@ impl pulp::WithSimd for StripSums<'_> {
         }
         if i < per_col {
             let mut a = [zero; 4];
-            for (k, c) in coef.iter().enumerate() {
-                let x = chunks[k * per_col + i];
+            for (row, c) in chunks.chunks_exact(per_col).zip(coef) {
+                let x = row[i];
                 for j in 0..4 {
                     a[j] = simd.mul_add_e_f64s(simd.splat_f64s(c[j]), x, a[j]);
                 }
