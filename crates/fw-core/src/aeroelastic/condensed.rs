@@ -549,6 +549,13 @@ impl<'a> Condensed<'a> {
             let d = one / dlog;
             if !(d.re.is_finite() && d.im.is_finite()) {
                 // T exactly singular: λ is a root to working precision.
+                if !vectors {
+                    return Ok(Some(BranchRoot {
+                        lambda: lam,
+                        right: Vec::new(),
+                        iterations: it,
+                    }));
+                }
                 return self.finish(lam, it, w).map(Some);
             }
             lam -= d;
