@@ -82,6 +82,20 @@ const FAST_TOLERANCE: f64 = 1e-14;
 /// Quadrature points on the circle of [`Condensed::roots_in_disc`].
 pub const DISC_POINTS: usize = 32;
 
+/// What a Newton run is to deliver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Want {
+    /// The root to full accuracy ([`TOLERANCE`], [`FAST_TOLERANCE`]) and
+    /// its right null vector.
+    Vector,
+    /// The root to full accuracy only.
+    Root,
+    /// The root only, the run stopped as soon as the distance left to it
+    /// is estimated at most this [1/s] (quadratic convergence), or at full
+    /// accuracy if that comes first.
+    Within(f64),
+}
+
 /// A converged branch root with its null vectors.
 #[derive(Debug, Clone)]
 pub struct BranchRoot {
@@ -494,9 +508,25 @@ impl<'a> Condensed<'a> {
             .par_iter()
             .map_init(
                 || self.work(),
-                |w, &g| self.newton_in(g, &[], newton_radius(g), true, w),
+                |w, &g| self.newton_in(g, &[], newton_radius(g), Want::Vector, w),
             )
             .collect()
+    }
+
+    /// The root that Newton from `guess` converges to, found once the
+    /// distance left to it is estimated at most `accuracy` [1/s] (or to full
+    /// accuracy, if that comes first); `None` if Newton fails. For a test of
+    /// where Newton leads, whose threshold is far above `accuracy`.
+    pub fn root_within(&self, guess: c64, accuracy: f64) -> Result<Option<c64>> {
+        Ok(self
+            .newton_in(
+                guess,
+                &[],
+                newton_radius(guess),
+                Want::Within(accuracy),
+                &mut self.work(),
+            )?
+            .map(|r| r.lambda))
     }
 
     /// A root other than `found` (and its conjugate) by deflated Newton
@@ -508,7 +538,7 @@ impl<'a> Condensed<'a> {
     /// The root of [`Condensed::newton_deflated`] without its null vector.
     fn root_deflated(&self, guess: c64, deflate: &[c64], radius: f64) -> Result<Option<c64>> {
         Ok(self
-            .newton_in(guess, deflate, radius, false, &mut self.work())?
+            .newton_in(guess, deflate, radius, Want::Root, &mut self.work())?
             .map(|r| r.lambda))
     }
 
@@ -521,19 +551,25 @@ impl<'a> Condensed<'a> {
         deflate: &[c64],
         radius: f64,
     ) -> Result<Option<BranchRoot>> {
-        self.newton_in(guess, deflate, radius, true, &mut self.work())
+        self.newton_in(guess, deflate, radius, Want::Vector, &mut self.work())
     }
 
-    /// [`Condensed::newton_deflated`] in the scratch space `w`; the null
-    /// vector only if `vectors` (`right` is empty otherwise).
+    /// [`Condensed::newton_deflated`] in the scratch space `w`, to the
+    /// accuracy and with the null vector `want` asks for (`right` is empty
+    /// unless [`Want::Vector`]).
     fn newton_in(
         &self,
         guess: c64,
         deflate: &[c64],
         radius: f64,
-        vectors: bool,
+        want: Want,
         w: &mut NewtonWork,
     ) -> Result<Option<BranchRoot>> {
+        let vectors = want == Want::Vector;
+        let enough = match want {
+            Want::Within(accuracy) => accuracy,
+            Want::Vector | Want::Root => 0.0,
+        };
         let dt = self.coupling.dt;
         let mut lam = guess;
         let one = c64::new(1.0, 0.0);
@@ -563,9 +599,10 @@ impl<'a> Condensed<'a> {
                 return Ok(None);
             }
             let (step, scale) = (d.norm(), lam.norm() + 1.0);
-            let quadratic = last_step.is_finite()
-                && step <= FAST_RATIO * last_step
-                && step * (step / last_step).powi(2) <= FAST_TOLERANCE * scale;
+            // Quadratic convergence, e_{k+1} ≈ |δ_k|³ / |δ_{k−1}|² left.
+            let left = step * (step / last_step).powi(2);
+            let fast = last_step.is_finite() && step <= FAST_RATIO * last_step;
+            let quadratic = fast && (left <= FAST_TOLERANCE * scale || left <= enough);
             last_step = step;
             if step <= TOLERANCE * scale || quadratic {
                 // Conjugates carry no information: keep Im λ ≥ 0, and a

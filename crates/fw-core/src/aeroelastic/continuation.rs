@@ -61,15 +61,26 @@ use super::discretize::Scheme;
 use super::structure::{StructuralBlocks, Structure};
 use super::tracking::{Roots, TrackParams, assign};
 
-/// Newton from a set of guesses at one continuation point (`None` where it failed).
-type Solve<'a> = dyn Fn(&[c64]) -> Result<Vec<Option<BranchRoot>>> + Sync + 'a;
-/// The same at a given continuation parameter (speed or air fraction).
+/// Newton from a set of guesses at a continuation parameter (speed or air
+/// fraction; `None` where it failed).
 type SolveAt<'a> = dyn Fn(f64, &[c64]) -> Result<Vec<Option<BranchRoot>>> + Sync + 'a;
 /// The nearest-first assignment at a continuation parameter (see
 /// [`FastOrder::assign_near`]).
 type Assign<'a> = dyn Fn(f64, &[c64], &[f64], bool) -> Result<(Roots, Vec<usize>)> + Sync + 'a;
 /// A search for another root near a found one (see [`FastOrder::neighbour`]).
 type Partner<'a> = dyn Fn(f64, c64, c64, f64) -> Result<Option<c64>> + Sync + 'a;
+/// Where Newton from a guess leads at a continuation point, to a given
+/// accuracy [1/s] (see [`Condensed::root_within`]).
+type Home<'a> = dyn Fn(f64, c64, f64) -> Result<Option<c64>> + Sync + 'a;
+
+/// Distance [relative to |λ| + 1 s⁻¹] within which a heavily damped root's
+/// back-step must land on its old root (test 5 of [`accept`]).
+const HOME_TOLERANCE: f64 = 1e-6;
+/// The back-step's Newton stops once its distance left is estimated at
+/// most this fraction of the home tolerance: its conclusion is then that
+/// of a run to full accuracy, unless the root lies within that fraction of
+/// the tolerance's boundary.
+const HOME_ACCURACY: f64 = 1e-3;
 
 /// Smallest MAC between a branch's null vectors at two consecutive
 /// continuation points for the step to count as continuous.
@@ -288,7 +299,7 @@ fn accept(
     sol: &[Option<BranchRoot>],
     p: &TrackParams,
     partner: &(dyn Fn(usize, c64, f64) -> Result<Option<c64>> + Sync),
-    back: &Solve<'_>,
+    back: &(dyn Fn(c64, f64) -> Result<Option<c64>> + Sync),
     along_speed: bool,
 ) -> Result<Option<State>> {
     let mut lam = Vec::with_capacity(pred.len());
@@ -335,8 +346,9 @@ fn accept(
         } else {
             lam[b]
         };
-        let home = back(&[guess])?.pop().flatten();
-        if !home.is_some_and(|h| (h.lambda - old.lam[b]).norm() <= 1e-6 * scale[b]) {
+        let tolerance = HOME_TOLERANCE * scale[b];
+        let home = back(guess, HOME_ACCURACY * tolerance)?;
+        if !home.is_some_and(|h| (h - old.lam[b]).norm() <= tolerance) {
             return Ok(false);
         }
         if let Some(l2) = partner(b, lam[b], 2.0 * p.ambiguity * d1 + 1e-9 * scale[b])?
@@ -474,6 +486,7 @@ fn step(
     solve: &SolveAt<'_>,
     dense: &Assign<'_>,
     partner: &Partner<'_>,
+    home: &Home<'_>,
     t0: f64,
     old: &State,
     trend: &Trend,
@@ -489,7 +502,7 @@ fn step(
     *evals += 1;
     let sol = solve(t1, &trend.starts(&pred, h))?;
     let near = |b: usize, found: c64, radius: f64| partner(t1, pred[b], found, radius);
-    let back = |g: &[c64]| solve(t0, g);
+    let back = |g: c64, accuracy: f64| home(t0, g, accuracy);
     let new = match accept(&pred, &scale, old, &sol, p, &near, &back, along_speed)? {
         Some(s) => s,
         None if depth < p.max_bisections => {
@@ -498,6 +511,7 @@ fn step(
                 solve,
                 dense,
                 partner,
+                home,
                 t0,
                 old,
                 trend,
@@ -511,6 +525,7 @@ fn step(
                 solve,
                 dense,
                 partner,
+                home,
                 tm,
                 &sm,
                 &slm,
@@ -748,6 +763,7 @@ pub fn sweep_continued(
     let by_air = |a: f64, g: &[c64]| recent.at(u0, a)?.newton_all(g);
     let dense_air = |a: f64, g: &[c64], w: &[f64], l: bool| solver.assign_near(u0, a, g, w, l);
     let partner_air = |a: f64, g: c64, f: c64, rad: f64| recent.at(u0, a)?.neighbour(g, f, rad);
+    let home_air = |a: f64, g: c64, acc: f64| recent.at(u0, a)?.root_within(g, acc);
     let mut trend = Trend::at_rest(nb, false);
     let n_air = 8;
     for j in 1..=n_air {
@@ -756,6 +772,7 @@ pub fn sweep_continued(
             &by_air,
             &dense_air,
             &partner_air,
+            &home_air,
             a0,
             &state,
             &trend,
@@ -771,6 +788,7 @@ pub fn sweep_continued(
     let by_speed = |u: f64, g: &[c64]| recent.at(u, 1.0)?.newton_all(g);
     let dense_speed = |u: f64, g: &[c64], w: &[f64], l: bool| solver.assign_near(u, 1.0, g, w, l);
     let partner_speed = |u: f64, g: c64, f: c64, rad: f64| recent.at(u, 1.0)?.neighbour(g, f, rad);
+    let home_speed = |u: f64, g: c64, acc: f64| recent.at(u, 1.0)?.root_within(g, acc);
     let mut trend = Trend::at_rest(nb, true);
     let mut history = vec![state.lam.clone()];
     // Divergent: det T(1) < 0, an odd number of real roots beyond z = 1 —
@@ -790,6 +808,7 @@ pub fn sweep_continued(
                     &by_speed,
                     &dense_speed,
                     &partner_speed,
+                    &home_speed,
                     speeds[k - 1],
                     &state,
                     &trend,

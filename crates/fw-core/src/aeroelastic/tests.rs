@@ -297,3 +297,34 @@ fn shared_scratch_pool_changes_no_bit() {
     }
     assert!(pool.spare_count() >= 1);
 }
+
+/// A run stopped at an accuracy (the back-step of a heavily damped root)
+/// ends within that accuracy of the root a full run finds, from guesses
+/// near and far (a consistency test of the early stop).
+#[test]
+fn root_within_ends_near_the_full_root() {
+    let aero = LatticeTransfer::from_operator(&delay_line_operator()).unwrap();
+    let st = structure();
+    let t = Condensed::new(
+        &aero,
+        coupling(&aero, &st, 20.0, 1.2, Scheme::Exact).unwrap(),
+    );
+    let mut checked = 0;
+    for l in structural_roots(&st) {
+        for off in [1e-6, 1e-4, 1e-2] {
+            let guess = l * c64::new(1.0 + off, off);
+            let Some(full) = t.newton(guess).unwrap() else {
+                continue;
+            };
+            let accuracy = 1e-9 * (full.lambda.norm() + 1.0);
+            let early = t.root_within(guess, accuracy).unwrap().expect("converges");
+            assert!(
+                (early - full.lambda).norm() <= accuracy,
+                "{early} against {} (accuracy {accuracy:e})",
+                full.lambda
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 4, "only {checked} runs converged");
+}
