@@ -42,7 +42,16 @@
 //! end points reflected (x, y, z) → (x, −y, z) and its strength reversed
 //! (vorticity is a pseudovector), so the image of a lifting right wing is a
 //! lifting left wing. K_ij then holds the sum of j and j′.
+//!
+//! **Evaluation.** [`assemble_influence`] evaluates a column (one element,
+//! every collocation point) several points at a time in the widest vector
+//! instruction set the CPU has (pulp's run-time dispatch: AVX2 where there
+//! is, SSE2 otherwise), with exactly the operations of [`segment`],
+//! [`semi_infinite`] and [`horseshoe_mirrored`] in their order (no fused
+//! multiply-adds; square roots and quotients are correctly rounded in
+//! either form), so each coefficient is bit for bit the scalar one.
 
+use pulp::Simd;
 use rayon::prelude::*;
 
 use crate::geometry::Vec3;
@@ -136,27 +145,207 @@ pub fn assemble_influence(lattice: &Lattice, out: &mut [f64], par: Parallelism) 
     if m == 0 {
         return;
     }
-    let mirror = lattice.mirror;
-    let pts: Vec<(Vec3, Vec3)> = lattice
-        .wing
-        .iter()
-        .map(|e| (e.collocation, e.normal))
-        .collect();
+    let targets = Targets::of(lattice);
+    let arch = pulp::Arch::new();
     // Columns in blocks of COLS per task: enough work per task to amortise
     // the scheduling on a loaded machine.
     const COLS: usize = 32;
     let block = |(bi, cols): (usize, &mut [f64])| {
-        for (jj, col) in cols.chunks_mut(m).enumerate() {
-            let [a, b] = lattice.vortex(bi * COLS + jj);
-            for (c, (p, nrm)) in col.iter_mut().zip(&pts) {
-                *c = horseshoe_mirrored(*p, a, b, mirror).dot(nrm);
-            }
-        }
+        arch.dispatch(Columns {
+            lattice,
+            targets: &targets,
+            first: bi * COLS,
+            out: cols,
+        })
     };
     match par {
         Parallelism::Sequential => out.chunks_mut(m * COLS).enumerate().for_each(block),
         Parallelism::Rayon => out.par_chunks_mut(m * COLS).enumerate().for_each(block),
     }
+}
+
+/// The collocation points and normals of a lattice's wing elements, one
+/// coordinate per vector [m, -].
+struct Targets {
+    point: [Vec<f64>; 3],
+    normal: [Vec<f64>; 3],
+}
+
+impl Targets {
+    fn of(lattice: &Lattice) -> Targets {
+        let coordinate = |f: &dyn Fn(&super::lattice::WingElement) -> f64| -> Vec<f64> {
+            lattice.wing.iter().map(f).collect()
+        };
+        Targets {
+            point: [0, 1, 2].map(|k| coordinate(&|e| e.collocation[k])),
+            normal: [0, 1, 2].map(|k| coordinate(&|e| e.normal[k])),
+        }
+    }
+}
+
+/// Columns `first ..` of the influence matrix into `out` (column-major,
+/// M rows each), see [`assemble_influence`].
+struct Columns<'a> {
+    lattice: &'a Lattice,
+    targets: &'a Targets,
+    first: usize,
+    out: &'a mut [f64],
+}
+
+impl pulp::WithSimd for Columns<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        let Columns {
+            lattice,
+            targets,
+            first,
+            out,
+        } = self;
+        let m = lattice.n_wing();
+        let mirror = lattice.mirror;
+        let [px, py, pz] = &targets.point;
+        let [nx, ny, nz] = &targets.normal;
+        let (pxh, _) = S::as_simd_f64s(px);
+        let (pyh, _) = S::as_simd_f64s(py);
+        let (pzh, _) = S::as_simd_f64s(pz);
+        let (nxh, _) = S::as_simd_f64s(nx);
+        let (nyh, _) = S::as_simd_f64s(ny);
+        let (nzh, _) = S::as_simd_f64s(nz);
+        for (jj, col) in out.chunks_mut(m).enumerate() {
+            let [a, b] = lattice.vortex(first + jj);
+            let (head, tail) = S::as_mut_simd_f64s(col);
+            for (k, c) in head.iter_mut().enumerate() {
+                let p = [pxh[k], pyh[k], pzh[k]];
+                let mut v = horseshoe_lanes(simd, p, a, b);
+                if mirror {
+                    let (ai, bi) = (Vec3::new(a[0], -a[1], a[2]), Vec3::new(b[0], -b[1], b[2]));
+                    let w = horseshoe_lanes(simd, p, ai, bi);
+                    v = [
+                        simd.sub_f64s(v[0], w[0]),
+                        simd.sub_f64s(v[1], w[1]),
+                        simd.sub_f64s(v[2], w[2]),
+                    ];
+                }
+                *c = dot_lanes(simd, v, [nxh[k], nyh[k], nzh[k]]);
+            }
+            let done = m - tail.len();
+            for (i, c) in tail.iter_mut().enumerate() {
+                let i = done + i;
+                let p = Vec3::new(px[i], py[i], pz[i]);
+                *c = horseshoe_mirrored(p, a, b, mirror).dot(&Vec3::new(nx[i], ny[i], nz[i]));
+            }
+        }
+    }
+}
+
+/// `u · v` of lane vectors, summed as nalgebra's `dot`: `(x + y) + z`.
+#[inline(always)]
+fn dot_lanes<S: Simd>(simd: S, u: [S::f64s; 3], v: [S::f64s; 3]) -> S::f64s {
+    let (x, y, z) = (
+        simd.mul_f64s(u[0], v[0]),
+        simd.mul_f64s(u[1], v[1]),
+        simd.mul_f64s(u[2], v[2]),
+    );
+    simd.add_f64s(simd.add_f64s(x, y), z)
+}
+
+/// `u × v` of lane vectors, as nalgebra's `cross`.
+#[inline(always)]
+fn cross_lanes<S: Simd>(simd: S, u: [S::f64s; 3], v: [S::f64s; 3]) -> [S::f64s; 3] {
+    [
+        simd.sub_f64s(simd.mul_f64s(u[1], v[2]), simd.mul_f64s(u[2], v[1])),
+        simd.sub_f64s(simd.mul_f64s(u[2], v[0]), simd.mul_f64s(u[0], v[2])),
+        simd.sub_f64s(simd.mul_f64s(u[0], v[1]), simd.mul_f64s(u[1], v[0])),
+    ]
+}
+
+/// `p − a` for lane points `p` and one point `a`.
+#[inline(always)]
+fn from_lanes<S: Simd>(simd: S, p: [S::f64s; 3], a: Vec3) -> [S::f64s; 3] {
+    [
+        simd.sub_f64s(p[0], simd.splat_f64s(a[0])),
+        simd.sub_f64s(p[1], simd.splat_f64s(a[1])),
+        simd.sub_f64s(p[2], simd.splat_f64s(a[2])),
+    ]
+}
+
+/// `v f` where `keep`, zero elsewhere.
+#[inline(always)]
+fn scaled_where<S: Simd>(simd: S, v: [S::f64s; 3], f: S::f64s, zero: S::m64s) -> [S::f64s; 3] {
+    let nothing = simd.splat_f64s(0.0);
+    [
+        simd.select_f64s(zero, nothing, simd.mul_f64s(v[0], f)),
+        simd.select_f64s(zero, nothing, simd.mul_f64s(v[1], f)),
+        simd.select_f64s(zero, nothing, simd.mul_f64s(v[2], f)),
+    ]
+}
+
+/// [`segment`] at lane points `p`.
+#[inline(always)]
+fn segment_lanes<S: Simd>(simd: S, p: [S::f64s; 3], a: Vec3, b: Vec3) -> [S::f64s; 3] {
+    let r0v = b - a;
+    let r0 = [
+        simd.splat_f64s(r0v[0]),
+        simd.splat_f64s(r0v[1]),
+        simd.splat_f64s(r0v[2]),
+    ];
+    let r1 = from_lanes(simd, p, a);
+    let r2 = from_lanes(simd, p, b);
+    let c = cross_lanes(simd, r1, r2);
+    let c2 = dot_lanes(simd, c, c);
+    let l2 = r0v.dot(&r0v);
+    let on_line = simd.less_than_or_equal_f64s(c2, simd.splat_f64s(CUTOFF * CUTOFF * l2 * l2));
+    let n1 = simd.sqrt_f64s(dot_lanes(simd, r1, r1));
+    let n2 = simd.sqrt_f64s(dot_lanes(simd, r2, r2));
+    let t1 = simd.div_f64s(dot_lanes(simd, r0, r1), n1);
+    let t2 = simd.div_f64s(dot_lanes(simd, r0, r2), n2);
+    let f = simd.div_f64s(
+        simd.mul_f64s(simd.splat_f64s(INV_4PI), simd.sub_f64s(t1, t2)),
+        c2,
+    );
+    scaled_where(simd, c, f, on_line)
+}
+
+/// [`semi_infinite`] at lane points `p`, along `e` = +x.
+#[inline(always)]
+fn semi_infinite_lanes<S: Simd>(simd: S, p: [S::f64s; 3], a: Vec3) -> [S::f64s; 3] {
+    let x = Vec3::x();
+    let e = [
+        simd.splat_f64s(x[0]),
+        simd.splat_f64s(x[1]),
+        simd.splat_f64s(x[2]),
+    ];
+    let r = from_lanes(simd, p, a);
+    let r2 = dot_lanes(simd, r, r);
+    let er = dot_lanes(simd, e, r);
+    let d2 = simd.sub_f64s(r2, simd.mul_f64s(er, er));
+    let on_line =
+        simd.less_than_or_equal_f64s(d2, simd.mul_f64s(simd.splat_f64s(CUTOFF * CUTOFF), r2));
+    let c = cross_lanes(simd, e, r);
+    let ratio = simd.div_f64s(er, simd.sqrt_f64s(r2));
+    let f = simd.div_f64s(
+        simd.mul_f64s(
+            simd.splat_f64s(INV_4PI),
+            simd.add_f64s(simd.splat_f64s(1.0), ratio),
+        ),
+        d2,
+    );
+    scaled_where(simd, c, f, on_line)
+}
+
+/// [`horseshoe`] at lane points `p`: `(s + l_b) − l_a`.
+#[inline(always)]
+fn horseshoe_lanes<S: Simd>(simd: S, p: [S::f64s; 3], a: Vec3, b: Vec3) -> [S::f64s; 3] {
+    let s = segment_lanes(simd, p, a, b);
+    let la = semi_infinite_lanes(simd, p, a);
+    let lb = semi_infinite_lanes(simd, p, b);
+    [
+        simd.sub_f64s(simd.add_f64s(s[0], lb[0]), la[0]),
+        simd.sub_f64s(simd.add_f64s(s[1], lb[1]), la[1]),
+        simd.sub_f64s(simd.add_f64s(s[2], lb[2]), la[2]),
+    ]
 }
 
 /// The influence matrix K (M × n) [1/m], see [`assemble_influence`].

@@ -125,6 +125,37 @@ fn parallel_and_sequential_assembly_agree() {
     assert_eq!(k1, k2);
 }
 
+/// The vectorised assembly gives every coefficient bit for bit as the
+/// scalar kernel, on the duke lattice (folded components, mirror image)
+/// and with points on filaments (the cut-off's zero), a consistency test.
+#[test]
+fn vector_assembly_is_the_scalar_kernel_bit_for_bit() {
+    let check = |lat: &Lattice| {
+        let (m, n) = (lat.n_wing(), lat.n_state());
+        let mut buf = vec![0.0; m * n];
+        kernel::assemble_influence(lat, &mut buf, Parallelism::Sequential);
+        for j in 0..n {
+            let [a, b] = lat.vortex(j);
+            for (i, e) in lat.wing.iter().enumerate() {
+                let k = kernel::horseshoe_mirrored(e.collocation, a, b, lat.mirror).dot(&e.normal);
+                assert_eq!(buf[j * m + i].to_bits(), k.to_bits(), "K[{i}, {j}]");
+            }
+        }
+    };
+    let mut lat = Lattice::from_case(&Case::duke()).unwrap();
+    check(&lat);
+    // Collocation points moved onto bound segments and trailing legs.
+    for i in 0..lat.n_wing().min(7) {
+        let [a, b] = lat.vortex(i + 3);
+        lat.wing[i].collocation = if i % 2 == 0 {
+            0.5 * (a + b)
+        } else {
+            a + Vec3::x()
+        };
+    }
+    check(&lat);
+}
+
 #[test]
 fn kelvin_total_circulation_is_conserved() {
     // Duke lattice, α = 1: ΣΓ over wing + wake of each strip stays zero under
