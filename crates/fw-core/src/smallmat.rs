@@ -205,6 +205,10 @@ pub(crate) fn lu_in_place<S: Simd>(simd: S, a: &mut Split, n: usize, perm: &mut 
 /// `A⁻¹ B` in place for the n × r block `b` (**row-major**, the r
 /// right-hand sides of a row contiguous, so that each elimination step is
 /// one vector operation over them), from the factors of [`lu_in_place`].
+///
+/// Rows of 1 … 8 whole vectors (the condensed T's 2R columns, the strip
+/// solves' padded R) take [`lu_solve_in_registers`], the same operations
+/// in the same order, each row held in registers while it is updated.
 #[inline(always)]
 pub(crate) fn lu_solve<S: Simd>(simd: S, lu: &Split, n: usize, perm: &[usize], b: &mut Split) {
     let r = b.re.len() / n.max(1);
@@ -216,6 +220,27 @@ pub(crate) fn lu_solve<S: Simd>(simd: S, lu: &Split, n: usize, perm: &[usize], b
             }
         }
     }
+    if r.is_multiple_of(S::F64_LANES) && r * n == b.re.len() {
+        match r / S::F64_LANES {
+            1 => return lu_solve_in_registers::<S, 1>(simd, lu, n, b),
+            2 => return lu_solve_in_registers::<S, 2>(simd, lu, n, b),
+            3 => return lu_solve_in_registers::<S, 3>(simd, lu, n, b),
+            4 => return lu_solve_in_registers::<S, 4>(simd, lu, n, b),
+            5 => return lu_solve_in_registers::<S, 5>(simd, lu, n, b),
+            6 => return lu_solve_in_registers::<S, 6>(simd, lu, n, b),
+            7 => return lu_solve_in_registers::<S, 7>(simd, lu, n, b),
+            8 => return lu_solve_in_registers::<S, 8>(simd, lu, n, b),
+            _ => {}
+        }
+    }
+    lu_solve_by_updates(simd, lu, n, b);
+}
+
+/// [`lu_solve`]'s two substitutions (after the row swaps), right-looking:
+/// each step one [`caxpy`] of a finished row into every row it updates.
+#[inline(always)]
+fn lu_solve_by_updates<S: Simd>(simd: S, lu: &Split, n: usize, b: &mut Split) {
+    let r = b.re.len() / n.max(1);
     for k in 0..n {
         for i in k + 1..n {
             let l = lu.get(i * n + k);
@@ -246,6 +271,89 @@ pub(crate) fn lu_solve<S: Simd>(simd: S, lu: &Split, n: usize, perm: &[usize], b
                 u,
             );
         }
+    }
+}
+
+/// [`lu_solve`]'s two substitutions (after the row swaps) for rows of `V`
+/// whole vectors, row by row: row i takes the updates of the rows before
+/// it (forward; after it, from the last, and then its scaling: backward)
+/// in the order [`lu_solve`] gives them, by the same fused operations of
+/// [`caxpy`] and [`cscale`], in registers, so the results are the same
+/// bits with one load and one store per row instead of one per update.
+#[inline(always)]
+fn lu_solve_in_registers<S: Simd, const V: usize>(simd: S, lu: &Split, n: usize, b: &mut Split) {
+    let (br, _) = S::as_mut_simd_f64s(&mut b.re);
+    let (bi, _) = S::as_mut_simd_f64s(&mut b.im);
+    let zero = simd.splat_f64s(0.0);
+    let one = c64::new(1.0, 0.0);
+    for i in 1..n {
+        let (mut yr, mut yi) = ([zero; V], [zero; V]);
+        yr.copy_from_slice(&br[i * V..(i + 1) * V]);
+        yi.copy_from_slice(&bi[i * V..(i + 1) * V]);
+        for k in 0..i {
+            let x = k * V..(k + 1) * V;
+            caxpy_held(
+                simd,
+                &mut yr,
+                &mut yi,
+                &br[x.clone()],
+                &bi[x],
+                lu.get(i * n + k),
+            );
+        }
+        br[i * V..(i + 1) * V].copy_from_slice(&yr);
+        bi[i * V..(i + 1) * V].copy_from_slice(&yi);
+    }
+    for i in (0..n).rev() {
+        let (mut yr, mut yi) = ([zero; V], [zero; V]);
+        yr.copy_from_slice(&br[i * V..(i + 1) * V]);
+        yi.copy_from_slice(&bi[i * V..(i + 1) * V]);
+        for k in (i + 1..n).rev() {
+            let x = k * V..(k + 1) * V;
+            caxpy_held(
+                simd,
+                &mut yr,
+                &mut yi,
+                &br[x.clone()],
+                &bi[x],
+                lu.get(i * n + k),
+            );
+        }
+        let inv = one / lu.get(i * n + i);
+        let (ar, ai, nai) = (
+            simd.splat_f64s(inv.re),
+            simd.splat_f64s(inv.im),
+            simd.splat_f64s(-inv.im),
+        );
+        for v in 0..V {
+            let (r, m) = (yr[v], yi[v]);
+            yr[v] = simd.mul_add_e_f64s(nai, m, simd.mul_f64s(ar, r));
+            yi[v] = simd.mul_add_e_f64s(ai, r, simd.mul_f64s(ar, m));
+        }
+        br[i * V..(i + 1) * V].copy_from_slice(&yr);
+        bi[i * V..(i + 1) * V].copy_from_slice(&yi);
+    }
+}
+
+/// `y ← y − a x` for a row `y` of `V` vectors held in registers, by
+/// [`caxpy`]'s fused operations.
+#[inline(always)]
+fn caxpy_held<S: Simd, const V: usize>(
+    simd: S,
+    yr: &mut [S::f64s; V],
+    yi: &mut [S::f64s; V],
+    xr: &[S::f64s],
+    xi: &[S::f64s],
+    a: c64,
+) {
+    let (nar, nai, ai) = (
+        simd.splat_f64s(-a.re),
+        simd.splat_f64s(-a.im),
+        simd.splat_f64s(a.im),
+    );
+    for v in 0..V {
+        yr[v] = simd.mul_add_e_f64s(ai, xi[v], simd.mul_add_e_f64s(nar, xr[v], yr[v]));
+        yi[v] = simd.mul_add_e_f64s(nai, xr[v], simd.mul_add_e_f64s(nar, xi[v], yi[v]));
     }
 }
 
@@ -298,6 +406,55 @@ mod tests {
     use super::*;
     use faer::Mat;
     use faer::linalg::solvers::Solve;
+
+    /// Both substitution orders of [`lu_solve`] give the same bits, for
+    /// rows of 1 … 8 whole vectors (a consistency test of the register form).
+    #[test]
+    fn register_rows_are_the_updates_bit_for_bit() {
+        struct Both(usize);
+        impl pulp::WithSimd for Both {
+            type Output = ();
+            #[inline(always)]
+            fn with_simd<S: Simd>(self, simd: S) {
+                let n = 9;
+                let h = |i: usize, j: usize| {
+                    let x = ((i * 7919 + j * 104_729) as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+                    ((x >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+                };
+                let mut a = Split::zeros(n * n);
+                for k in 0..n * n {
+                    a.set(k, c64::new(h(k, 1), h(2, k)));
+                }
+                let mut perm = vec![0; n];
+                lu_in_place(simd, &mut a, n, &mut perm);
+                let r = self.0 * S::F64_LANES;
+                let mut b = Split::zeros(n * r);
+                for k in 0..n * r {
+                    b.set(k, c64::new(h(k, 3), h(4, k)));
+                }
+                let mut c = Split {
+                    re: b.re.clone(),
+                    im: b.im.clone(),
+                };
+                lu_solve(simd, &a, n, &perm, &mut b);
+                // The same row swaps, then the right-looking updates.
+                for (k, &p) in perm.iter().enumerate() {
+                    for col in 0..r {
+                        c.re.swap(k * r + col, p * r + col);
+                        c.im.swap(k * r + col, p * r + col);
+                    }
+                }
+                lu_solve_by_updates(simd, &a, n, &mut c);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&b.re), bits(&c.re), "{} vectors", self.0);
+                assert_eq!(bits(&b.im), bits(&c.im), "{} vectors", self.0);
+            }
+        }
+        for vectors in 1..=8 {
+            pulp::Arch::new().dispatch(Both(vectors));
+            pulp::WithSimd::with_simd(Both(vectors), pulp::Scalar);
+        }
+    }
 
     fn check<S: Simd>(simd: S) {
         let n = 7;
