@@ -122,6 +122,117 @@ pub(crate) fn caxpy_real<S: Simd>(simd: S, yr: &mut [f64], yi: &mut [f64], x: &[
     }
 }
 
+/// The operands of a sum of row updates `y ← y − Σ_k a_k x_k` (k in
+/// order): the rows x_k of `V` vectors each, `x[k V .. (k + 1) V]`, and
+/// their coefficients `a(k)`, k < `terms`.
+pub(crate) struct Rows<'x, S: Simd, A> {
+    pub terms: usize,
+    pub a: A,
+    pub xr: &'x [S::f64s],
+    pub xi: &'x [S::f64s],
+}
+
+/// `y ← y − Σ_k a_k x_k` (complex a, x, y; k in order) for a row `y` of
+/// `V` whole vectors, held in registers, each term by [`caxpy`]'s fused
+/// operations: the bits of one [`caxpy`] per term.
+#[inline(always)]
+pub(crate) fn caxpy_sum<S: Simd, const V: usize, A: Fn(usize) -> c64>(
+    simd: S,
+    yr: &mut [S::f64s],
+    yi: &mut [S::f64s],
+    rows: &Rows<'_, S, A>,
+) {
+    let zero = simd.splat_f64s(0.0);
+    let (mut hr, mut hi) = ([zero; V], [zero; V]);
+    hr.copy_from_slice(&yr[..V]);
+    hi.copy_from_slice(&yi[..V]);
+    for k in 0..rows.terms {
+        let x = k * V..(k + 1) * V;
+        caxpy_held(
+            simd,
+            &mut hr,
+            &mut hi,
+            &rows.xr[x.clone()],
+            &rows.xi[x],
+            (rows.a)(k),
+        );
+    }
+    yr[..V].copy_from_slice(&hr);
+    yi[..V].copy_from_slice(&hi);
+}
+
+/// `y ← y − Σ_k a_k x_k` (complex a and y, real x: `rows.xi` unused; k in
+/// order) for a row of `V` whole vectors in registers, each term by
+/// [`caxpy_real`]'s fused operations.
+#[inline(always)]
+pub(crate) fn caxpy_real_sum<S: Simd, const V: usize, A: Fn(usize) -> c64>(
+    simd: S,
+    yr: &mut [S::f64s],
+    yi: &mut [S::f64s],
+    rows: &Rows<'_, S, A>,
+) {
+    let zero = simd.splat_f64s(0.0);
+    let (mut hr, mut hi) = ([zero; V], [zero; V]);
+    hr.copy_from_slice(&yr[..V]);
+    hi.copy_from_slice(&yi[..V]);
+    for k in 0..rows.terms {
+        let a = (rows.a)(k);
+        let (nar, nai) = (simd.splat_f64s(-a.re), simd.splat_f64s(-a.im));
+        for v in 0..V {
+            let x = rows.xr[k * V + v];
+            hr[v] = simd.mul_add_e_f64s(nar, x, hr[v]);
+            hi[v] = simd.mul_add_e_f64s(nai, x, hi[v]);
+        }
+    }
+    yr[..V].copy_from_slice(&hr);
+    yi[..V].copy_from_slice(&hi);
+}
+
+/// `y ← y − Σ_k a_k x_k` (real a: the real part of `a(k)`; complex x and
+/// y; k in order) for a row of `V` whole vectors in registers, each term by
+/// [`raxpy`]'s fused operations.
+#[inline(always)]
+pub(crate) fn raxpy_sum<S: Simd, const V: usize, A: Fn(usize) -> c64>(
+    simd: S,
+    yr: &mut [S::f64s],
+    yi: &mut [S::f64s],
+    rows: &Rows<'_, S, A>,
+) {
+    let zero = simd.splat_f64s(0.0);
+    let (mut hr, mut hi) = ([zero; V], [zero; V]);
+    hr.copy_from_slice(&yr[..V]);
+    hi.copy_from_slice(&yi[..V]);
+    for k in 0..rows.terms {
+        let na = simd.splat_f64s(-(rows.a)(k).re);
+        for v in 0..V {
+            let x = k * V + v;
+            hr[v] = simd.mul_add_e_f64s(na, rows.xr[x], hr[v]);
+            hi[v] = simd.mul_add_e_f64s(na, rows.xi[x], hi[v]);
+        }
+    }
+    yr[..V].copy_from_slice(&hr);
+    yi[..V].copy_from_slice(&hi);
+}
+
+/// Runs `$f::<S, V>(args)` with `V = $vectors` as a constant for 1 … 8,
+/// and evaluates to whether it did.
+macro_rules! with_vectors {
+    ($vectors:expr, $f:ident :: <$S:ty> ($($arg:expr),* $(,)?)) => {
+        match $vectors {
+            1 => { $f::<$S, 1, _>($($arg),*); true }
+            2 => { $f::<$S, 2, _>($($arg),*); true }
+            3 => { $f::<$S, 3, _>($($arg),*); true }
+            4 => { $f::<$S, 4, _>($($arg),*); true }
+            5 => { $f::<$S, 5, _>($($arg),*); true }
+            6 => { $f::<$S, 6, _>($($arg),*); true }
+            7 => { $f::<$S, 7, _>($($arg),*); true }
+            8 => { $f::<$S, 8, _>($($arg),*); true }
+            _ => false,
+        }
+    };
+}
+pub(crate) use with_vectors;
+
 /// `y ← a y` (complex a and y).
 #[inline(always)]
 fn cscale<S: Simd>(simd: S, yr: &mut [f64], yi: &mut [f64], a: c64) {

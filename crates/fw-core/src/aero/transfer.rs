@@ -45,7 +45,7 @@ use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{Mat, c64};
 
 use crate::error::{Error, Result};
-use crate::smallmat::{self, Split};
+use crate::smallmat::{self, Split, caxpy_real_sum, caxpy_sum};
 
 use super::operator::{AeroOperator, LatticeSystem, WakeLayout, modal_pair};
 use super::wake::for_each_coefficient;
@@ -539,10 +539,30 @@ impl LatticeTransfer {
         }
         smallmat::lu_in_place(simd, &mut w.Ct, ns, &mut w.perm);
         smallmat::lu_solve(simd, &w.Ct, ns, &w.perm, &mut w.At);
-        // B′ᵀ = A′ᵀ − (S V′)ᵀ Ãᵀ: row s less Σ_k (S V′)_{k s} Ãᵀ_k.
+        // B′ᵀ = A′ᵀ − (S V′)ᵀ Ãᵀ: row s less Σ_k (S V′)_{k s} Ãᵀ_k. Rows of
+        // whole vectors are summed in registers (the same fused operations
+        // in the same order as the caxpy per term below).
+        let vectors = |width: usize| {
+            if width.is_multiple_of(S::F64_LANES) {
+                width / S::F64_LANES
+            } else {
+                0
+            }
+        };
         for s in 0..ns {
             let b = s * Rw..(s + 1) * Rw;
             let (br, bi) = (&mut w.Bt.re[b.clone()], &mut w.Bt.im[b]);
+            let vd = &w.Vd;
+            let terms = smallmat::Rows::<S, _> {
+                terms: ns,
+                a: |k: usize| vd.get(s * rows + k),
+                xr: S::as_simd_f64s(&w.At.re).0,
+                xi: S::as_simd_f64s(&w.At.im).0,
+            };
+            let (brv, biv) = (S::as_mut_simd_f64s(br).0, S::as_mut_simd_f64s(bi).0);
+            if smallmat::with_vectors!(vectors(Rw), caxpy_sum::<S>(simd, brv, biv, &terms)) {
+                continue;
+            }
             for k in 0..ns {
                 let a = k * Rw..(k + 1) * Rw;
                 let svd = w.Vd.get(s * rows + k);
@@ -563,6 +583,26 @@ impl LatticeTransfer {
                 gi[j] = g.im;
                 gdr[j] = pp - d1;
                 gdi[j] = 0.0;
+            }
+            let sx = S::as_simd_f64s(&self.SX).0;
+            let (at, bt) = (&w.At, &w.Bt);
+            let g = smallmat::Rows::<S, _> {
+                terms: ns,
+                a: |s: usize| at.get(s * Rw + i),
+                xr: sx,
+                xi: sx,
+            };
+            let (grv, giv) = (S::as_mut_simd_f64s(gr).0, S::as_mut_simd_f64s(gi).0);
+            if smallmat::with_vectors!(vectors(m), caxpy_real_sum::<S>(simd, grv, giv, &g)) {
+                let gd = smallmat::Rows::<S, _> {
+                    terms: ns,
+                    a: |s: usize| bt.get(s * Rw + i),
+                    xr: sx,
+                    xi: sx,
+                };
+                let (gdrv, gdiv) = (S::as_mut_simd_f64s(gdr).0, S::as_mut_simd_f64s(gdi).0);
+                smallmat::with_vectors!(vectors(m), caxpy_real_sum::<S>(simd, gdrv, gdiv, &gd));
+                continue;
             }
             for s in 0..ns {
                 let sx = &self.SX[s * m..(s + 1) * m];

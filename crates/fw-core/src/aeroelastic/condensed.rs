@@ -62,7 +62,7 @@ use crate::error::{Error, Result};
 
 use crate::aero::LatticeTransfer;
 use crate::aero::transfer::TransferWork;
-use crate::smallmat::{self, Split};
+use crate::smallmat::{self, Split, raxpy_sum};
 
 use super::discretize::Scheme;
 use super::structure::{StructuralBlocks, Structure};
@@ -370,6 +370,13 @@ impl<'a> Condensed<'a> {
                 w.Gd.set(k, w.Gd.get(k) * s);
             }
         }
+        // Rows of whole vectors are summed in registers (the same fused
+        // operations in the same order as the raxpy per term below).
+        let vectors = if n.is_multiple_of(S::F64_LANES) {
+            n / S::F64_LANES
+        } else {
+            0
+        };
         for i in 0..n {
             let r = i * n..(i + 1) * n;
             let (tr, ti) = (&mut w.T.re[r.clone()], &mut w.T.im[r.clone()]);
@@ -383,6 +390,22 @@ impl<'a> Condensed<'a> {
             tr[i] += z.re;
             ti[i] += z.im;
             tdr[i] += 1.0;
+            let k = &self.k[i * R..(i + 1) * R];
+            let a = |m: usize| c64::new(k[m], 0.0);
+            let rows = |xr, xi| smallmat::Rows::<S, _> {
+                terms: R,
+                a,
+                xr,
+                xi,
+            };
+            let t = rows(S::as_simd_f64s(&w.G.re).0, S::as_simd_f64s(&w.G.im).0);
+            let (trv, tiv) = (S::as_mut_simd_f64s(tr).0, S::as_mut_simd_f64s(ti).0);
+            if smallmat::with_vectors!(vectors, raxpy_sum::<S>(simd, trv, tiv, &t)) {
+                let td = rows(S::as_simd_f64s(&w.Gd.re).0, S::as_simd_f64s(&w.Gd.im).0);
+                let (tdrv, tdiv) = (S::as_mut_simd_f64s(tdr).0, S::as_mut_simd_f64s(tdi).0);
+                smallmat::with_vectors!(vectors, raxpy_sum::<S>(simd, tdrv, tdiv, &td));
+                continue;
+            }
             for m in 0..R {
                 let k = self.k[i * R + m];
                 let g = m * n..(m + 1) * n;
