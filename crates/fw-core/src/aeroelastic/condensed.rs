@@ -362,12 +362,14 @@ impl<'a> Condensed<'a> {
         let (n, R) = (self.n, self.n / 2);
         self.lattice
             .transfer_simd(simd, z, &mut w.transfer, &mut w.G, &mut w.Gd);
+        // G S_U, G' S_U: column j of each scaled by s_j (a complex number
+        // times a real one, part by part).
         let su = &self.coupling.su;
-        for m in 0..R {
-            for (j, &s) in su.iter().enumerate() {
-                let k = m * n + j;
-                w.G.set(k, w.G.get(k) * s);
-                w.Gd.set(k, w.Gd.get(k) * s);
+        for part in [&mut w.G.re, &mut w.G.im, &mut w.Gd.re, &mut w.Gd.im] {
+            for row in part[..R * n].chunks_exact_mut(n) {
+                for (g, &s) in row.iter_mut().zip(su) {
+                    *g *= s;
+                }
             }
         }
         // Rows of whole vectors are summed in registers (the same fused
