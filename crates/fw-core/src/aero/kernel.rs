@@ -44,12 +44,12 @@
 //! lifting left wing. K_ij then holds the sum of j and j′.
 //!
 //! **Evaluation.** [`assemble_influence`] evaluates a column (one element,
-//! every collocation point) several points at a time in the widest vector
-//! instruction set the CPU has (pulp's run-time dispatch: AVX2 where there
-//! is, SSE2 otherwise), with exactly the operations of [`segment`],
-//! [`semi_infinite`] and [`horseshoe_mirrored`] in their order (no fused
-//! multiply-adds; square roots and quotients are correctly rounded in
-//! either form), so each coefficient is bit for bit the scalar one.
+//! every collocation point) four points at a time where the CPU has AVX2
+//! (pulp's run-time dispatch; one at a time otherwise), with exactly the
+//! operations of [`segment`], [`semi_infinite`] and [`horseshoe_mirrored`]
+//! in their order (no fused multiply-adds; square roots and quotients are
+//! correctly rounded in either form), so each coefficient is bit for bit
+//! the scalar one.
 
 use pulp::Simd;
 use rayon::prelude::*;
