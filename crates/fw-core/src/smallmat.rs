@@ -132,6 +132,39 @@ pub(crate) struct Rows<'x, S: Simd, A> {
     pub xi: &'x [S::f64s],
 }
 
+impl<'x, S: Simd, A> Rows<'x, S, A> {
+    /// Real rows `x` (for [`caxpy_real_sum`]).
+    pub(crate) fn real(terms: usize, a: A, x: &'x [S::f64s]) -> Self {
+        Rows {
+            terms,
+            a,
+            xr: x,
+            xi: x,
+        }
+    }
+}
+
+/// The first `V` vectors of a row (`yr`, `yi`) into registers.
+#[inline(always)]
+fn hold<S: Simd, const V: usize>(
+    simd: S,
+    yr: &[S::f64s],
+    yi: &[S::f64s],
+) -> ([S::f64s; V], [S::f64s; V]) {
+    let zero = simd.splat_f64s(0.0);
+    let (mut hr, mut hi) = ([zero; V], [zero; V]);
+    hr.copy_from_slice(&yr[..V]);
+    hi.copy_from_slice(&yi[..V]);
+    (hr, hi)
+}
+
+/// A row held by [`hold`] back into `yr`, `yi`.
+#[inline(always)]
+fn release<T: Copy, const V: usize>(yr: &mut [T], yi: &mut [T], hr: &[T; V], hi: &[T; V]) {
+    yr[..V].copy_from_slice(hr);
+    yi[..V].copy_from_slice(hi);
+}
+
 /// `y ← y − Σ_k a_k x_k` (complex a, x, y; k in order) for a row `y` of
 /// `V` whole vectors, held in registers, each term by [`caxpy`]'s fused
 /// operations: the bits of one [`caxpy`] per term.
@@ -142,10 +175,7 @@ pub(crate) fn caxpy_sum<S: Simd, const V: usize, A: Fn(usize) -> c64>(
     yi: &mut [S::f64s],
     rows: &Rows<'_, S, A>,
 ) {
-    let zero = simd.splat_f64s(0.0);
-    let (mut hr, mut hi) = ([zero; V], [zero; V]);
-    hr.copy_from_slice(&yr[..V]);
-    hi.copy_from_slice(&yi[..V]);
+    let (mut hr, mut hi) = hold::<S, V>(simd, yr, yi);
     for k in 0..rows.terms {
         let x = k * V..(k + 1) * V;
         caxpy_held(
@@ -157,8 +187,7 @@ pub(crate) fn caxpy_sum<S: Simd, const V: usize, A: Fn(usize) -> c64>(
             (rows.a)(k),
         );
     }
-    yr[..V].copy_from_slice(&hr);
-    yi[..V].copy_from_slice(&hi);
+    release(yr, yi, &hr, &hi);
 }
 
 /// `y ← y − Σ_k a_k x_k` (complex a and y, real x: `rows.xi` unused; k in
@@ -171,10 +200,7 @@ pub(crate) fn caxpy_real_sum<S: Simd, const V: usize, A: Fn(usize) -> c64>(
     yi: &mut [S::f64s],
     rows: &Rows<'_, S, A>,
 ) {
-    let zero = simd.splat_f64s(0.0);
-    let (mut hr, mut hi) = ([zero; V], [zero; V]);
-    hr.copy_from_slice(&yr[..V]);
-    hi.copy_from_slice(&yi[..V]);
+    let (mut hr, mut hi) = hold::<S, V>(simd, yr, yi);
     for k in 0..rows.terms {
         let a = (rows.a)(k);
         let (nar, nai) = (simd.splat_f64s(-a.re), simd.splat_f64s(-a.im));
@@ -184,8 +210,7 @@ pub(crate) fn caxpy_real_sum<S: Simd, const V: usize, A: Fn(usize) -> c64>(
             hi[v] = simd.mul_add_e_f64s(nai, x, hi[v]);
         }
     }
-    yr[..V].copy_from_slice(&hr);
-    yi[..V].copy_from_slice(&hi);
+    release(yr, yi, &hr, &hi);
 }
 
 /// `y ← y − Σ_k a_k x_k` (real a: the real part of `a(k)`; complex x and
@@ -198,10 +223,7 @@ pub(crate) fn raxpy_sum<S: Simd, const V: usize, A: Fn(usize) -> c64>(
     yi: &mut [S::f64s],
     rows: &Rows<'_, S, A>,
 ) {
-    let zero = simd.splat_f64s(0.0);
-    let (mut hr, mut hi) = ([zero; V], [zero; V]);
-    hr.copy_from_slice(&yr[..V]);
-    hi.copy_from_slice(&yi[..V]);
+    let (mut hr, mut hi) = hold::<S, V>(simd, yr, yi);
     for k in 0..rows.terms {
         let na = simd.splat_f64s(-(rows.a)(k).re);
         for v in 0..V {
@@ -210,8 +232,7 @@ pub(crate) fn raxpy_sum<S: Simd, const V: usize, A: Fn(usize) -> c64>(
             hi[v] = simd.mul_add_e_f64s(na, rows.xi[x], hi[v]);
         }
     }
-    yr[..V].copy_from_slice(&hr);
-    yi[..V].copy_from_slice(&hi);
+    release(yr, yi, &hr, &hi);
 }
 
 /// Runs `$f::<S, V>(args)` with `V = $vectors` as a constant for 1 … 8,
@@ -395,12 +416,10 @@ fn lu_solve_by_updates<S: Simd>(simd: S, lu: &Split, n: usize, b: &mut Split) {
 fn lu_solve_in_registers<S: Simd, const V: usize>(simd: S, lu: &Split, n: usize, b: &mut Split) {
     let (br, _) = S::as_mut_simd_f64s(&mut b.re);
     let (bi, _) = S::as_mut_simd_f64s(&mut b.im);
-    let zero = simd.splat_f64s(0.0);
     let one = c64::new(1.0, 0.0);
     for i in 1..n {
-        let (mut yr, mut yi) = ([zero; V], [zero; V]);
-        yr.copy_from_slice(&br[i * V..(i + 1) * V]);
-        yi.copy_from_slice(&bi[i * V..(i + 1) * V]);
+        let row = i * V..(i + 1) * V;
+        let (mut yr, mut yi) = hold::<S, V>(simd, &br[row.clone()], &bi[row.clone()]);
         for k in 0..i {
             let x = k * V..(k + 1) * V;
             caxpy_held(
@@ -412,13 +431,11 @@ fn lu_solve_in_registers<S: Simd, const V: usize>(simd: S, lu: &Split, n: usize,
                 lu.get(i * n + k),
             );
         }
-        br[i * V..(i + 1) * V].copy_from_slice(&yr);
-        bi[i * V..(i + 1) * V].copy_from_slice(&yi);
+        release(&mut br[row.clone()], &mut bi[row], &yr, &yi);
     }
     for i in (0..n).rev() {
-        let (mut yr, mut yi) = ([zero; V], [zero; V]);
-        yr.copy_from_slice(&br[i * V..(i + 1) * V]);
-        yi.copy_from_slice(&bi[i * V..(i + 1) * V]);
+        let row = i * V..(i + 1) * V;
+        let (mut yr, mut yi) = hold::<S, V>(simd, &br[row.clone()], &bi[row.clone()]);
         for k in (i + 1..n).rev() {
             let x = k * V..(k + 1) * V;
             caxpy_held(
@@ -441,8 +458,7 @@ fn lu_solve_in_registers<S: Simd, const V: usize>(simd: S, lu: &Split, n: usize,
             yr[v] = simd.mul_add_e_f64s(nai, m, simd.mul_f64s(ar, r));
             yi[v] = simd.mul_add_e_f64s(ai, r, simd.mul_f64s(ar, m));
         }
-        br[i * V..(i + 1) * V].copy_from_slice(&yr);
-        bi[i * V..(i + 1) * V].copy_from_slice(&yi);
+        release(&mut br[row.clone()], &mut bi[row], &yr, &yi);
     }
 }
 

@@ -264,21 +264,43 @@ fn cross_lanes<S: Simd>(simd: S, u: [S::f64s; 3], v: [S::f64s; 3]) -> [S::f64s; 
 /// `p − a` for lane points `p` and one point `a`.
 #[inline(always)]
 fn from_lanes<S: Simd>(simd: S, p: [S::f64s; 3], a: Vec3) -> [S::f64s; 3] {
+    let a = splat_lanes(simd, a);
     [
-        simd.sub_f64s(p[0], simd.splat_f64s(a[0])),
-        simd.sub_f64s(p[1], simd.splat_f64s(a[1])),
-        simd.sub_f64s(p[2], simd.splat_f64s(a[2])),
+        simd.sub_f64s(p[0], a[0]),
+        simd.sub_f64s(p[1], a[1]),
+        simd.sub_f64s(p[2], a[2]),
     ]
 }
 
-/// `v f` where `keep`, zero elsewhere.
+/// A point `v` in every lane.
 #[inline(always)]
-fn scaled_where<S: Simd>(simd: S, v: [S::f64s; 3], f: S::f64s, zero: S::m64s) -> [S::f64s; 3] {
+fn splat_lanes<S: Simd>(simd: S, v: Vec3) -> [S::f64s; 3] {
+    [
+        simd.splat_f64s(v[0]),
+        simd.splat_f64s(v[1]),
+        simd.splat_f64s(v[2]),
+    ]
+}
+
+/// A filament's velocity `c (1/4π) numerator / denominator`, zero in the
+/// lanes of `on_line` (the scalar kernels' `c * f`, `f = INV_4PI * … / …`).
+#[inline(always)]
+fn induced<S: Simd>(
+    simd: S,
+    c: [S::f64s; 3],
+    numerator: S::f64s,
+    denominator: S::f64s,
+    on_line: S::m64s,
+) -> [S::f64s; 3] {
+    let f = simd.div_f64s(
+        simd.mul_f64s(simd.splat_f64s(INV_4PI), numerator),
+        denominator,
+    );
     let nothing = simd.splat_f64s(0.0);
     [
-        simd.select_f64s(zero, nothing, simd.mul_f64s(v[0], f)),
-        simd.select_f64s(zero, nothing, simd.mul_f64s(v[1], f)),
-        simd.select_f64s(zero, nothing, simd.mul_f64s(v[2], f)),
+        simd.select_f64s(on_line, nothing, simd.mul_f64s(c[0], f)),
+        simd.select_f64s(on_line, nothing, simd.mul_f64s(c[1], f)),
+        simd.select_f64s(on_line, nothing, simd.mul_f64s(c[2], f)),
     ]
 }
 
@@ -286,11 +308,7 @@ fn scaled_where<S: Simd>(simd: S, v: [S::f64s; 3], f: S::f64s, zero: S::m64s) ->
 #[inline(always)]
 fn segment_lanes<S: Simd>(simd: S, p: [S::f64s; 3], a: Vec3, b: Vec3) -> [S::f64s; 3] {
     let r0v = b - a;
-    let r0 = [
-        simd.splat_f64s(r0v[0]),
-        simd.splat_f64s(r0v[1]),
-        simd.splat_f64s(r0v[2]),
-    ];
+    let r0 = splat_lanes(simd, r0v);
     let r1 = from_lanes(simd, p, a);
     let r2 = from_lanes(simd, p, b);
     let c = cross_lanes(simd, r1, r2);
@@ -301,22 +319,13 @@ fn segment_lanes<S: Simd>(simd: S, p: [S::f64s; 3], a: Vec3, b: Vec3) -> [S::f64
     let n2 = simd.sqrt_f64s(dot_lanes(simd, r2, r2));
     let t1 = simd.div_f64s(dot_lanes(simd, r0, r1), n1);
     let t2 = simd.div_f64s(dot_lanes(simd, r0, r2), n2);
-    let f = simd.div_f64s(
-        simd.mul_f64s(simd.splat_f64s(INV_4PI), simd.sub_f64s(t1, t2)),
-        c2,
-    );
-    scaled_where(simd, c, f, on_line)
+    induced(simd, c, simd.sub_f64s(t1, t2), c2, on_line)
 }
 
 /// [`semi_infinite`] at lane points `p`, along `e` = +x.
 #[inline(always)]
 fn semi_infinite_lanes<S: Simd>(simd: S, p: [S::f64s; 3], a: Vec3) -> [S::f64s; 3] {
-    let x = Vec3::x();
-    let e = [
-        simd.splat_f64s(x[0]),
-        simd.splat_f64s(x[1]),
-        simd.splat_f64s(x[2]),
-    ];
+    let e = splat_lanes(simd, Vec3::x());
     let r = from_lanes(simd, p, a);
     let r2 = dot_lanes(simd, r, r);
     let er = dot_lanes(simd, e, r);
@@ -325,14 +334,13 @@ fn semi_infinite_lanes<S: Simd>(simd: S, p: [S::f64s; 3], a: Vec3) -> [S::f64s; 
         simd.less_than_or_equal_f64s(d2, simd.mul_f64s(simd.splat_f64s(CUTOFF * CUTOFF), r2));
     let c = cross_lanes(simd, e, r);
     let ratio = simd.div_f64s(er, simd.sqrt_f64s(r2));
-    let f = simd.div_f64s(
-        simd.mul_f64s(
-            simd.splat_f64s(INV_4PI),
-            simd.add_f64s(simd.splat_f64s(1.0), ratio),
-        ),
+    induced(
+        simd,
+        c,
+        simd.add_f64s(simd.splat_f64s(1.0), ratio),
         d2,
-    );
-    scaled_where(simd, c, f, on_line)
+        on_line,
+    )
 }
 
 /// [`horseshoe`] at lane points `p`: `(s + l_b) − l_a`.

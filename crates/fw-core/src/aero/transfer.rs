@@ -586,20 +586,10 @@ impl LatticeTransfer {
             }
             let sx = S::as_simd_f64s(&self.SX).0;
             let (at, bt) = (&w.At, &w.Bt);
-            let g = smallmat::Rows::<S, _> {
-                terms: ns,
-                a: |s: usize| at.get(s * Rw + i),
-                xr: sx,
-                xi: sx,
-            };
+            let g = smallmat::Rows::<S, _>::real(ns, |s: usize| at.get(s * Rw + i), sx);
             let (grv, giv) = (S::as_mut_simd_f64s(gr).0, S::as_mut_simd_f64s(gi).0);
             if smallmat::with_vectors!(vectors(m), caxpy_real_sum::<S>(simd, grv, giv, &g)) {
-                let gd = smallmat::Rows::<S, _> {
-                    terms: ns,
-                    a: |s: usize| bt.get(s * Rw + i),
-                    xr: sx,
-                    xi: sx,
-                };
+                let gd = smallmat::Rows::<S, _>::real(ns, |s: usize| bt.get(s * Rw + i), sx);
                 let (gdrv, gdiv) = (S::as_mut_simd_f64s(gdr).0, S::as_mut_simd_f64s(gdi).0);
                 smallmat::with_vectors!(vectors(m), caxpy_real_sum::<S>(simd, gdrv, gdiv, &gd));
                 continue;
